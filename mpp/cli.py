@@ -1,0 +1,103 @@
+"""The ``mpp`` command line. Bad input exits 2 with one line; infeasible plans exit 1."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+
+from mpp.errors import MppError
+from mpp.evaluate import Evaluation, evaluate
+from mpp.io import load_instance, load_plan
+from mpp.model import OBJECTIVES, Instance
+
+EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as one line and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(EXIT_BAD_INPUT, f"mpp: error: {message} (see mpp --help)\n")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = _Parser(prog="mpp", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("validate", help="check an instance file")
+    p.add_argument("instance")
+    p.set_defaults(run=_validate)
+
+    p = sub.add_parser("evaluate", help="judge a plan: objectives or violations")
+    p.add_argument("instance")
+    p.add_argument("plan")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=_evaluate)
+
+    args = parser.parse_args(argv)
+    try:
+        return args.run(args)
+    except MppError as exc:
+        print(f"mpp: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("mpp: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _validate(args: argparse.Namespace) -> int:
+    instance = load_instance(args.instance)
+    fixed = sum(t.fixed for t in instance.tasks)
+    print(f"{args.instance}: valid instance {instance.name!r}: {len(instance.tasks)} tasks "
+          f"({fixed} fixed), {len(instance.uavs)} UAVs, {len(instance.gcss)} GCSs, "
+          f"{len(instance.nfzs)} NFZs, {len(instance.dependencies)} dependencies")
+    return EXIT_OK
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    instance = load_instance(args.instance)
+    plan = load_plan(args.plan, instance)
+    verdict = evaluate(instance, plan)
+    if args.json:
+        print(json.dumps(evaluation_to_dict(verdict)))
+    else:
+        print(format_evaluation(instance, verdict))
+    return EXIT_OK if verdict.feasible else EXIT_INFEASIBLE
+
+
+def evaluation_to_dict(verdict: Evaluation) -> dict:
+    """The JSON form of an `Evaluation` (``mpp evaluate --json``)."""
+    return {
+        "feasible": verdict.feasible,
+        "violations": [{"rule": v.rule, "message": v.message, "elements": list(v.elements)}
+                       for v in verdict.violations],
+        "objectives": dict(verdict.objectives) if verdict.objectives is not None else None,
+        "uavs": {u: {"departure_h": t.departure_h, "return_h": t.return_h,
+                     "flight_time_h": t.flight_time_h, "distance_nm": t.distance_nm,
+                     "fuel_kg": t.fuel_kg, "cost": t.cost,
+                     "tasks": [v.task for v in t.visits]}
+                 for u, t in verdict.timelines.items()},
+    }
+
+
+def format_evaluation(instance: Instance, verdict: Evaluation) -> str:
+    """A human-readable table of an `Evaluation`."""
+    lines = [f"{instance.name}: {'FEASIBLE' if verdict.feasible else 'INFEASIBLE'}"]
+    if verdict.objectives is not None:
+        lines.append("  ".join(f"{k}={verdict.objectives[k]:.3f}" for k in OBJECTIVES))
+    if verdict.timelines:
+        lines.append(f"{'uav':<8}{'depart_h':>9}{'return_h':>9}{'flight_h':>9}"
+                     f"{'dist_nm':>10}{'fuel_kg':>10}{'cost':>9}  tasks")
+        for u, t in verdict.timelines.items():
+            lines.append(f"{u:<8}{t.departure_h:9.3f}{t.return_h:9.3f}{t.flight_time_h:9.3f}"
+                         f"{t.distance_nm:10.2f}{t.fuel_kg:10.2f}{t.cost:9.2f}  "
+                         + " ".join(v.task for v in t.visits))
+    for v in verdict.violations:
+        lines.append(f"violation {v}")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
