@@ -6,6 +6,7 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from mpp.errors import MppError
 from mpp.evaluate import Evaluation, evaluate
@@ -36,11 +37,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=_evaluate)
 
+    p = sub.add_parser("optimize", help="an optimal plan for one or more objectives")
+    p.add_argument("instance")
+    p.add_argument("--objective", action="append", required=True, choices=OBJECTIVES,
+                   help="objective to minimise; repeat for a lexicographic order")
+    p.add_argument("--bound", action="append", default=[], metavar="NAME=MAX",
+                   help="upper bound on an objective, e.g. fuel_kg=800")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S")
+    p.add_argument("--workers", type=int, default=None)
+    p.add_argument("-o", "--output", metavar="PLAN.json", help="write the plan here")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output")
+    p.set_defaults(run=_optimize)
+
     args = parser.parse_args(argv)
     try:
         return args.run(args)
     except MppError as exc:
-        print(f"mpp: error: {exc}", file=sys.stderr)
+        message = "\\n".join(str(exc).splitlines())  # ids may hold line breaks: one line
+        print(f"mpp: error: {message}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("mpp: interrupted", file=sys.stderr)
@@ -65,6 +79,49 @@ def _evaluate(args: argparse.Namespace) -> int:
     else:
         print(format_evaluation(instance, verdict))
     return EXIT_OK if verdict.feasible else EXIT_INFEASIBLE
+
+
+def _parse_bounds(items: list[str]) -> dict[str, float]:
+    bounds = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or name not in OBJECTIVES:
+            raise MppError(f"--bound {item!r}: expected NAME=MAX with NAME one of "
+                           f"{', '.join(OBJECTIVES)}")
+        try:
+            bounds[name] = float(value)
+        except ValueError:
+            raise MppError(f"--bound {item!r}: {value!r} is not a number") from None
+    return bounds
+
+
+def _optimize(args: argparse.Namespace) -> int:
+    from mpp.cp.solve import Status, optimize
+    from mpp.errors import InfeasibleError
+    from mpp.io import save_plan
+
+    instance = load_instance(args.instance)
+    bounds = _parse_bounds(args.bound)
+    if args.output and not args.force and Path(args.output).exists():
+        raise MppError(f"{args.output}: exists already (use --force to overwrite)")
+    try:
+        result = optimize(instance, args.objective, bounds, time_limit=args.time_limit,
+                          workers=args.workers)
+    except InfeasibleError as exc:
+        print(f"{instance.name}: infeasible: {exc}")
+        return EXIT_INFEASIBLE
+    if result.plan is None:
+        print(f"{instance.name}: {result.status.value} ({result.seconds:.2f} s): no plan "
+              + ("satisfies the bounds" if result.status == Status.INFEASIBLE
+                 else "found within the time limit"))
+        return EXIT_INFEASIBLE
+    print(f"{instance.name}: {result.status.value} in {result.seconds:.2f} s; "
+          f"{args.objective[0]} = {result.value:.4f} (bound {result.bound:.4f})")
+    print(format_evaluation(instance, result.evaluation))
+    if args.output:
+        save_plan(args.output, result.plan, instance, force=True)
+        print(f"plan written to {args.output}")
+    return EXIT_OK
 
 
 def evaluation_to_dict(verdict: Evaluation) -> dict:

@@ -7,7 +7,7 @@ from __future__ import annotations
 from collections import Counter
 from dataclasses import dataclass
 
-from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan, Uav
+from mpp.model import ALLEN_CONDITIONS, OBJECTIVES, FrozenMap, Instance, Plan, Uav
 
 TIME_TOLERANCE_H = 1e-6
 """Equalities and timing rules hold within this many hours (MODEL.md)."""
@@ -82,22 +82,12 @@ class Evaluation:
 def allen_holds(relation: str, a: tuple[float, float], b: tuple[float, float],
                 eps: float = TIME_TOLERANCE_H) -> bool:
     """Whether intervals ``a = (s_a, e_a)`` and ``b`` satisfy an Allen relation."""
-    (sa, ea), (sb, eb) = a, b
-    if relation == "before":
-        return ea <= sb + eps
-    if relation == "meets":
-        return abs(ea - sb) <= eps
-    if relation == "overlaps":
-        return sa <= sb + eps and sb <= ea + eps and ea <= eb + eps
-    if relation == "starts":
-        return abs(sa - sb) <= eps and ea <= eb + eps
-    if relation == "during":
-        return sa >= sb - eps and ea <= eb + eps
-    if relation == "finishes":
-        return sa >= sb - eps and abs(ea - eb) <= eps
-    if relation == "equals":
-        return abs(sa - sb) <= eps and abs(ea - eb) <= eps
-    raise ValueError(f"unknown Allen relation {relation!r}")
+    value = {"start_a": a[0], "end_a": a[1], "start_b": b[0], "end_b": b[1]}
+    for lhs, op, rhs in ALLEN_CONDITIONS[relation]:
+        gap = value[lhs] - value[rhs]
+        if gap > eps or (op == "==" and gap < -eps):
+            return False
+    return True
 
 
 def within_limit(value: float, limit: float) -> bool:

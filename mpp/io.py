@@ -7,6 +7,7 @@ written atomically (a temporary file renamed into place), never half-written.
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import os
@@ -127,6 +128,8 @@ def instance_from_dict(data: Any) -> Instance:
     tasks = tuple(_unique(
         [_task(Reader(t, f"tasks[{i}]", InstanceError), kinds)
          for i, t in enumerate(top.array("tasks"))], "tasks"))
+    if not tasks:
+        top.fail("'tasks' must list at least one task")
     task_ids = {t.id: t for t in tasks}
     deps = tuple(_dependency(Reader(d, f"dependencies[{i}]", InstanceError), task_ids)
                  for i, d in enumerate(top.array("dependencies", [])))
@@ -135,7 +138,7 @@ def instance_from_dict(data: Any) -> Instance:
     instance = Instance(
         name=name, description=description, sensor_speeds_kt=FrozenMap(speeds),
         task_kinds=FrozenMap(kinds), uavs=uavs, gcss=gcss, nfzs=nfzs, tasks=tasks,
-        dependencies=deps, source=FrozenMap(data),
+        dependencies=deps, source=FrozenMap(copy.deepcopy(dict(data))),
     )
     _check_nfzs(instance)
     _check_reachability(instance)
@@ -378,10 +381,15 @@ def _dependency(r: Reader, tasks: Mapping[str, Task]) -> Dependency:
 
 
 def _check_dependencies(deps: tuple[Dependency, ...], tasks: Mapping[str, Task]) -> None:
-    """Reject dependencies that contradict each other or the fixed windows."""
-    from mpp.evaluate import allen_holds
-
+    """Reject dependencies that contradict each other, the durations or the fixed windows."""
     vehicle: dict[frozenset[str], str] = {}
+    group: dict[str, str] = {t: t for t in tasks}
+
+    def root(t: str) -> str:
+        while group[t] != t:
+            t = group[t]
+        return t
+
     for i, d in enumerate(deps):
         where = f"dependencies[{i}] ({d.type} {d.a!r} {d.b!r})"
         ta, tb = tasks[d.a], tasks[d.b]
@@ -389,23 +397,41 @@ def _check_dependencies(deps: tuple[Dependency, ...], tasks: Mapping[str, Task])
             pair = frozenset((d.a, d.b))
             if vehicle.setdefault(pair, d.type) != d.type:
                 raise InstanceError(f"{where}: contradicts a {vehicle[pair]} on the same tasks")
-            if d.type == "same_uav" and ta.uavs_required != tb.uavs_required:
-                raise InstanceError(f"{where}: the tasks need different numbers of UAVs")
-        elif ta.fixed and tb.fixed and not allen_holds(d.type, ta.window, tb.window):
-            raise InstanceError(f"{where}: contradicts the tasks' fixed windows")
-        elif not _durations_allow(d.type, ta.duration_h, tb.duration_h):
+            if d.type == "same_uav":
+                if ta.uavs_required != tb.uavs_required:
+                    raise InstanceError(f"{where}: the tasks need different numbers of UAVs")
+                group[root(d.a)] = root(d.b)
+        elif not _relation_possible(d.type, ta, tb):
+            if ta.fixed or tb.fixed:
+                raise InstanceError(f"{where}: contradicts the tasks' fixed windows "
+                                    "(or the start of the mission at 0 h)")
             raise InstanceError(f"{where}: impossible with durations "
                                 f"{ta.duration_h:g} h and {tb.duration_h:g} h")
+    for i, d in enumerate(deps):
+        if d.type == "diff_uav" and root(d.a) == root(d.b):
+            raise InstanceError(f"dependencies[{i}] (diff_uav {d.a!r} {d.b!r}): contradicts "
+                                "the same_uav dependencies that link these tasks")
 
 
-def _durations_allow(relation: str, da: float, db: float) -> bool:
-    """Whether intervals of these durations can satisfy the relation at all."""
-    eps = 1e-6
-    if relation == "equals":
-        return abs(da - db) <= eps
-    if relation in ("starts", "during", "finishes"):
-        return da <= db + eps
-    return True
+def _relation_possible(relation: str, ta: Task, tb: Task) -> bool:
+    """Whether starts ``s_a``, ``s_b`` (fixed, or any time >= 0) can satisfy the relation.
+
+    Every Allen relation bounds the offset ``s_b - s_a`` to an interval given the two
+    durations; the windows (or ``start >= 0``) bound it too; both must meet.
+    """
+    da, db = ta.duration_h, tb.duration_h
+    lo, hi = {
+        "before": (da, math.inf),
+        "meets": (da, da),
+        "overlaps": (max(0.0, da - db), da),
+        "starts": (max(0.0, da - db), 0.0),
+        "during": (da - db, 0.0),
+        "finishes": (da - db, min(0.0, da - db)),
+        "equals": (max(0.0, da - db), min(0.0, da - db)),
+    }[relation]
+    a_lo, a_hi = (ta.window[0], ta.window[0]) if ta.fixed else (0.0, math.inf)
+    b_lo, b_hi = (tb.window[0], tb.window[0]) if tb.fixed else (0.0, math.inf)
+    return max(lo, b_lo - a_hi) <= min(hi, b_hi - a_lo) + 1e-6
 
 
 def _check_nfzs(instance: Instance) -> None:
@@ -483,8 +509,8 @@ def plan_from_dict(data: Any, instance: Instance) -> Plan:
                 r.fail(f"the instance has no task {tid!r}")
         if len(set(sequence)) != len(sequence):
             r.fail("'sequence' lists a task twice")
-        gcs = r.string("gcs") if sequence else r.raw("gcs", None)
-        ret = r.string("return_profile") if sequence else r.raw("return_profile", None)
+        gcs = r.string("gcs") if sequence else r.string("gcs", None)
+        ret = r.string("return_profile") if sequence else r.string("return_profile", None)
         flying[uid] = UavPlan(gcs, tuple(sequence), ret)
     return Plan(FrozenMap(tasks), FrozenMap(flying))
 

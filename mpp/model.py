@@ -27,6 +27,19 @@ OBJECTIVES: tuple[str, ...] = (
 """The six objectives of MODEL.md, all minimised, in their canonical order."""
 
 ALLEN_RELATIONS = ("before", "meets", "overlaps", "starts", "during", "finishes", "equals")
+ALLEN_CONDITIONS: dict[str, tuple[tuple[str, str, str], ...]] = {
+    "before": (("end_a", "<=", "start_b"),),
+    "meets": (("end_a", "==", "start_b"),),
+    "overlaps": (("start_a", "<=", "start_b"), ("start_b", "<=", "end_a"),
+                 ("end_a", "<=", "end_b")),
+    "starts": (("start_a", "==", "start_b"), ("end_a", "<=", "end_b")),
+    "during": (("start_b", "<=", "start_a"), ("end_a", "<=", "end_b")),
+    "finishes": (("start_b", "<=", "start_a"), ("end_a", "==", "end_b")),
+    "equals": (("start_a", "==", "start_b"), ("end_a", "==", "end_b")),
+}
+"""Each Allen relation of MODEL.md (rule 5) as comparisons between interval points.
+
+The evaluator checks them and the CP model posts them: one table, read by both."""
 VEHICLE_RELATIONS = ("same_uav", "diff_uav")
 
 

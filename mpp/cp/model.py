@@ -1,0 +1,393 @@
+"""The CP-SAT model of a mission (MODEL.md, every rule), built once per instance.
+
+Integers and rounding
+---------------------
+Time is counted in units of ``time_unit_h`` (default 1e-4 h = 0.36 s). A task's start
+is ``S[t] * q + offset[t]``: unfixed tasks have offset 0; a fixed task has
+``S = floor(window_start / q)`` and the remainder as offset, so its real start is exact.
+Every inequality between real times is rounded to the safe side (``ceil`` of the
+constant), so every CP solution is feasible in real numbers; an equality (``meets``,
+``starts``, ...) is rounded to the nearest unit and the decoder re-times the plan
+exactly (`mpp.cp.decode`). Distances, fuel and cost are counted in units chosen so that
+the per-hour rates are integers; constants are rounded up. CP objective values are
+therefore upper bounds of the true values, by at most a few units per UAV.
+
+Linear objectives
+-----------------
+With FT_u the flight time of UAV u, MODEL.md's sums are linear in FT_u and in the arc
+(leg, profile) and sensor literals: ``D_u = v_loiter FT_u + sum (L - v_loiter d)
++ sum (v_task - v_loiter) tau`` and ``F_u = r_loiter FT_u + sum d (r_profile - r_loiter)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from ortools.sat.python import cp_model
+
+from mpp.cp.precheck import pair_obstacles
+from mpp.model import ALLEN_CONDITIONS, OBJECTIVES, Instance
+
+DEFAULT_TIME_UNIT_H = 1e-4
+_EPS = 1e-9
+DEPOT = 0
+
+
+def _ceil(x: float) -> int:
+    return math.ceil(x - _EPS)
+
+
+def _floor(x: float) -> int:
+    return math.floor(x + _EPS)
+
+
+def _rate_scale(rates: list[float], limit: int = 10**4) -> int:
+    """The least integer k <= limit making every rate * k an integer (else ``limit``)."""
+    k = 1
+    for r in rates:
+        den = Fraction(r).limit_denominator(limit).denominator
+        k = k * den // math.gcd(k, den)
+        if k > limit:
+            return limit
+    return k
+
+
+@dataclass
+class Arc:
+    """A leg of UAV ``u`` from node ``i`` to node ``j`` (0 = base) with one profile."""
+
+    u: int
+    i: int
+    j: int
+    profile: str
+    hours: float
+    length_nm: float
+    literal: cp_model.IntVar
+
+
+@dataclass
+class MissionModel:
+    """CP-SAT variables and integer objective expressions of one instance.
+
+    ``nodes[u]`` lists the tasks UAV u may perform (node k + 1 is ``nodes[u][k]``).
+    """
+
+    instance: Instance
+    time_unit_h: float = DEFAULT_TIME_UNIT_H
+    explain: bool = False
+    """Guard each dependency, GCS capacity and UAV limit by a literal in `groups`, so that
+    an infeasible instance can be explained by the groups in an infeasible core."""
+    model: cp_model.CpModel = field(default_factory=cp_model.CpModel)
+    groups: dict[str, cp_model.IntVar] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self._build()
+
+    def _guard(self, constraint: cp_model.Constraint, group: str) -> None:
+        """In explain mode, make ``constraint`` hold only when ``group`` is assumed."""
+        if self.explain:
+            if group not in self.groups:
+                self.groups[group] = self.model.new_bool_var(f"group[{group}]")
+            constraint.only_enforce_if(self.groups[group])
+
+    # ------------------------------------------------------------------ data
+    def _build(self) -> None:
+        inst, q = self.instance, self.time_unit_h
+        geo = inst.geometry
+        m = self.model
+        tasks, uavs = inst.tasks, inst.uavs
+        self.offset = [0.0] * len(tasks)
+        self.fixed_units: list[int | None] = [None] * len(tasks)
+        for t, task in enumerate(tasks):
+            if task.fixed:
+                units = _floor(task.window[0] / q)
+                self.fixed_units[t] = units
+                self.offset[t] = task.window[0] - units * q
+        fixed_end = max((tk.window[1] for tk in tasks if tk.fixed), default=0.0)
+        horizon_h = fixed_end + sum(u.autonomy_h for u in uavs) + sum(
+            tk.duration_h for tk in tasks)
+        self.horizon = _ceil(horizon_h / q) + 1
+        H = self.horizon
+
+        self.nodes: list[list[int]] = [
+            [t for t, task in enumerate(tasks) if not pair_obstacles(inst, task, uav)]
+            for uav in uavs
+        ]
+        # value units per CP unit of time, for distance and fuel; cost likewise
+        self.value_scale = {
+            "distance_nm": _rate_scale([u.loiter.speed_kt for u in uavs]),
+            "fuel_kg": _rate_scale([u.loiter.fuel_rate_kg_h for u in uavs]),
+            "cost": _rate_scale([u.cost_per_h for u in uavs]),
+        }
+
+        # ------------------------------------------------------------- variables
+        self.start = {}
+        for t, task in enumerate(tasks):
+            if task.fixed:
+                self.start[t] = m.new_constant(self.fixed_units[t])
+            else:
+                self.start[t] = m.new_int_var(0, H, f"S_{task.id}")
+        self.x: dict[tuple[int, int], cp_model.IntVar] = {}
+        self.sensor: dict[tuple[int, int, str], cp_model.IntVar] = {}
+        for u, uav in enumerate(uavs):
+            for t in self.nodes[u]:
+                lit = m.new_bool_var(f"x_{tasks[t].id}_{uav.id}")
+                self.x[t, u] = lit
+                sensors = inst.capable_sensors(tasks[t], uav)
+                if len(sensors) == 1:
+                    self.sensor[t, u, sensors[0]] = lit
+                else:
+                    lits = [m.new_bool_var(f"sens_{tasks[t].id}_{uav.id}_{s}") for s in sensors]
+                    m.add(sum(lits) == lit)
+                    self.sensor.update({(t, u, s): v for s, v in zip(sensors, lits, strict=True)})
+        self.fly = [m.new_bool_var(f"fly_{uav.id}") for uav in uavs]
+        self.gcs: dict[tuple[int, int], cp_model.IntVar] = {}
+        for u, uav in enumerate(uavs):
+            base = geo.base_point[u]
+            for g, gcs in enumerate(inst.gcss):
+                if uav.type in gcs.types and geo.point_covered[g, base]:
+                    self.gcs[u, g] = m.new_bool_var(f"gcs_{uav.id}_{gcs.id}")
+
+        self.arcs: list[Arc] = []
+        self.legs: dict[tuple[int, int, int], cp_model.IntVar] = {}
+        """``legs[u, i, j]``: UAV u flies from node i to node j (any profile)."""
+        self.departure = [m.new_int_var(0, H, f"dep_{u.id}") for u in uavs]
+        self.return_time = [m.new_int_var(0, 2 * H, f"ret_{u.id}") for u in uavs]
+        self.flight_time = [m.new_int_var(0, 2 * H, f"ft_{u.id}") for u in uavs]
+        for u in range(len(uavs)):
+            self._sequencing(u)
+
+        # ------------------------------------------------------------- constraints
+        for t, task in enumerate(tasks):
+            m.add(sum(self.x[t, u] for u in range(len(uavs)) if (t, u) in self.x)
+                  == task.uavs_required)
+        self._gcs_constraints()
+        self._dependencies()
+        self._objectives_and_limits()
+
+    # --------------------------------------------------------------- sequencing
+    def _sequencing(self, u: int) -> None:
+        """Circuit over the base and u's tasks; times follow the chosen legs."""
+        inst, m, q = self.instance, self.model, self.time_unit_h
+        geo, uav = inst.geometry, inst.uavs[u]
+        tasks = inst.tasks
+        nodes = self.nodes[u]
+        if not nodes or not any((u, g) in self.gcs for g in range(len(inst.gcss))):
+            m.add(self.fly[u] == 0)
+            for t in nodes:
+                m.add(self.x[t, u] == 0)
+            m.add(self.departure[u] == 0)
+            m.add(self.return_time[u] == 0)
+            m.add(self.flight_time[u] == 0)
+            return
+        base = geo.base_point[u]
+        point_out = {DEPOT: base} | {k + 1: geo.exit_point[t] for k, t in enumerate(nodes)}
+        point_in = {DEPOT: base} | {k + 1: geo.entry_point[t] for k, t in enumerate(nodes)}
+        task_of = {k + 1: t for k, t in enumerate(nodes)}
+        for var in (self.departure[u], self.return_time[u]):
+            m.add(var == 0).only_enforce_if(~self.fly[u])
+        circuit = [(DEPOT, DEPOT, ~self.fly[u])]
+        for k, t in task_of.items():
+            circuit.append((k, k, ~self.x[t, u]))
+            m.add_implication(self.x[t, u], self.fly[u])
+        n_nodes = len(nodes) + 1
+        intervals = []
+        for t in nodes:
+            size = max(0, _floor(tasks[t].duration_h / q) - 1)
+            intervals.append(m.new_optional_fixed_size_interval_var(
+                self.start[t], size, self.x[t, u], f"iv_{tasks[t].id}_{uav.id}"))
+        m.add_no_overlap(intervals)
+
+        for i in range(n_nodes):
+            for j in range(n_nodes):
+                if i == j or (i == DEPOT and j == DEPOT):
+                    continue
+                length = float(geo.length_nm[point_out[i], point_in[j]])
+                if not any(geo.leg_covered[g, point_out[i], point_in[j]]
+                           for g in range(len(inst.gcss)) if (u, g) in self.gcs):
+                    continue
+                lits = []
+                for name, prof in uav.profiles.items():
+                    hours = length / prof.speed_kt
+                    lit = self._leg_literal(u, i, j, task_of, hours, name)
+                    if lit is not None:
+                        self.arcs.append(Arc(u, i, j, name, hours, length, lit))
+                        lits.append(lit)
+                if lits:
+                    arc = m.new_bool_var(f"arc_{uav.id}_{i}_{j}")
+                    m.add(sum(lits) == arc)
+                    circuit.append((i, j, arc))
+                    self.legs[u, i, j] = arc
+        m.add_circuit(circuit)
+
+    def _leg_literal(self, u: int, i: int, j: int, task_of: dict[int, int], hours: float,
+                     profile: str) -> cp_model.IntVar | None:
+        """The literal of leg i -> j flown with ``profile``, its timing posted; None if
+        the leg can never be flown in time (two fixed tasks too close)."""
+        inst, m, q = self.instance, self.model, self.time_unit_h
+        name = f"leg_{inst.uavs[u].id}_{i}_{j}_{profile}"
+        if i == DEPOT:  # first leg: departure = start - hours >= 0
+            t = task_of[j]
+            if self.fixed_units[t] is not None and inst.tasks[t].window[0] < hours - 1e-7:
+                return None
+            lit = m.new_bool_var(name)
+            m.add(self.start[t] >= _ceil((hours - self.offset[t]) / q)).only_enforce_if(lit)
+            m.add(self.departure[u] == self.start[t] + _floor((self.offset[t] - hours) / q)
+                  ).only_enforce_if(lit)
+            return lit
+        a = task_of[i]
+        end_a = self.offset[a] + inst.tasks[a].duration_h
+        if j == DEPOT:  # return leg
+            lit = m.new_bool_var(name)
+            m.add(self.return_time[u] == self.start[a] + _ceil((end_a + hours) / q)
+                  ).only_enforce_if(lit)
+            return lit
+        b = task_of[j]
+        gap = end_a + hours - self.offset[b]
+        if self.fixed_units[a] is not None and self.fixed_units[b] is not None:
+            if inst.tasks[b].window[0] - inst.tasks[a].window[1] - hours < -1e-7:
+                return None
+        lit = m.new_bool_var(name)
+        m.add(self.start[b] - self.start[a] >= _ceil(gap / q)).only_enforce_if(lit)
+        return lit
+
+    # --------------------------------------------------------------- GCS rules
+    def _gcs_constraints(self) -> None:
+        inst, m = self.instance, self.model
+        geo = inst.geometry
+        for u in range(len(inst.uavs)):
+            options = [v for (uu, _), v in self.gcs.items() if uu == u]
+            m.add(sum(options) == self.fly[u])
+        for g, gcs in enumerate(inst.gcss):
+            self._guard(m.add(sum(v for (_, gg), v in self.gcs.items() if gg == g)
+                              <= gcs.max_uavs), f"GCS {gcs.id} controls at most {gcs.max_uavs}")
+            for (t, u), x in self.x.items():
+                if (u, g) in self.gcs and not geo.task_covered[g, t]:
+                    m.add_bool_or([~x, ~self.gcs[u, g]])
+        arcs_by_leg: dict[tuple[int, int, int], list[cp_model.IntVar]] = {}
+        for arc in self.arcs:
+            arcs_by_leg.setdefault((arc.u, arc.i, arc.j), []).append(arc.literal)
+        for (u, i, j), lits in arcs_by_leg.items():
+            a, b = self._leg_points(u, i, j)
+            for g in range(len(inst.gcss)):
+                if (u, g) in self.gcs and not geo.leg_covered[g, a, b]:
+                    for lit in lits:
+                        m.add_bool_or([~lit, ~self.gcs[u, g]])
+
+    def _leg_points(self, u: int, i: int, j: int) -> tuple[int, int]:
+        """Geometry point indices of UAV u's leg from node i to node j."""
+        geo = self.instance.geometry
+        a = geo.base_point[u] if i == DEPOT else geo.exit_point[self.nodes[u][i - 1]]
+        b = geo.base_point[u] if j == DEPOT else geo.entry_point[self.nodes[u][j - 1]]
+        return int(a), int(b)
+
+    # ------------------------------------------------------------ dependencies
+    def _dependencies(self) -> None:
+        inst, m, q = self.instance, self.model, self.time_unit_h
+        n_uavs = len(inst.uavs)
+        for dep in inst.dependencies:
+            a, b = inst.task_index[dep.a], inst.task_index[dep.b]
+            group = f"{dep.type}({dep.a}, {dep.b})"
+            if dep.type in ("same_uav", "diff_uav"):
+                for u in range(n_uavs):
+                    xa, xb = self.x.get((a, u)), self.x.get((b, u))
+                    if dep.type == "same_uav":
+                        if xa is not None and xb is not None:
+                            self._guard(m.add(xa == xb), group)
+                        elif xa is not None or xb is not None:
+                            self._guard(m.add((xa if xa is not None else xb) == 0), group)
+                    elif xa is not None and xb is not None:
+                        self._guard(m.add_bool_or([~xa, ~xb]), group)
+                continue
+            point = {
+                "start_a": (a, self.offset[a]),
+                "end_a": (a, self.offset[a] + inst.tasks[a].duration_h),
+                "start_b": (b, self.offset[b]),
+                "end_b": (b, self.offset[b] + inst.tasks[b].duration_h),
+            }
+            for lhs, op, rhs in ALLEN_CONDITIONS[dep.type]:
+                (tl, cl), (tr, cr) = point[lhs], point[rhs]
+                # real: S[tl] q + cl (op) S[tr] q + cr
+                diff = self.start[tr] - self.start[tl]
+                if op == "<=":
+                    self._guard(m.add(diff >= _ceil((cl - cr) / q)), group)
+                else:
+                    self._guard(m.add(diff == round((cl - cr) / q)), group)
+
+    # ------------------------------------------------------ objectives, limits
+    def _objectives_and_limits(self) -> None:
+        inst, m, q = self.instance, self.model, self.time_unit_h
+        geo = inst.geometry
+        uavs, tasks = inst.uavs, inst.tasks
+        ks = self.value_scale
+        # a value unit is q / k of the objective's unit (NM, kg, currency)
+        self.unit = {"uavs": 1.0, "flight_time_h": q, "makespan_h": q,
+                     "distance_nm": q / ks["distance_nm"], "fuel_kg": q / ks["fuel_kg"],
+                     "cost": q / ks["cost"]}
+        for u in range(len(uavs)):
+            m.add(self.flight_time[u] == self.return_time[u] - self.departure[u])
+        dist_u = [ _ceil(uav.loiter.speed_kt * ks["distance_nm"]) * self.flight_time[u]
+                   for u, uav in enumerate(uavs)]
+        fuel_u = [ _ceil(uav.loiter.fuel_rate_kg_h * ks["fuel_kg"]) * self.flight_time[u]
+                   for u, uav in enumerate(uavs)]
+        du, fu = self.unit["distance_nm"], self.unit["fuel_kg"]
+        for arc in self.arcs:
+            uav = uavs[arc.u]
+            prof = uav.profiles[arc.profile]
+            dist_u[arc.u] += _ceil((arc.length_nm - uav.loiter.speed_kt * arc.hours) / du) \
+                * arc.literal
+            fuel_u[arc.u] += _ceil(
+                arc.hours * (prof.fuel_rate_kg_h - uav.loiter.fuel_rate_kg_h) / fu) * arc.literal
+        for (t, u, s), lit in self.sensor.items():
+            uav = uavs[u]
+            extra = (inst.task_speed_kt(uav, s) - uav.loiter.speed_kt) * tasks[t].duration_h
+            dist_u[u] += _ceil(extra / du) * lit
+        self.makespan = m.new_int_var(0, 2 * self.horizon, "makespan")
+        for u in range(len(uavs)):
+            m.add(self.makespan >= self.return_time[u])
+        for t, task in enumerate(tasks):  # a valid bound: some UAV ends t and flies home
+            homes = [geo.length_nm[geo.exit_point[t], geo.base_point[u]]
+                     / max(p.speed_kt for p in uavs[u].profiles.values())
+                     for (tt, u) in self.x if tt == t]
+            if homes:
+                end = self.offset[t] + task.duration_h + min(homes)
+                m.add(self.makespan >= self.start[t] + _ceil(end / q))
+        for u, uav in enumerate(uavs):
+            self._guard(m.add(self.flight_time[u] <= _floor(uav.autonomy_h * (1 + 1e-6) / q)),
+                        f"autonomy of {uav.id}")
+            self._guard(m.add(dist_u[u] <= _floor(uav.range_nm * (1 + 1e-6) / du)),
+                        f"range of {uav.id}")
+            self._guard(m.add(fuel_u[u] <= _floor(uav.fuel_kg * (1 + 1e-6) / fu)),
+                        f"fuel of {uav.id}")
+        self.objective: dict[str, cp_model.LinearExprT] = {
+            "uavs": sum(self.fly),
+            "flight_time_h": sum(self.flight_time),
+            "fuel_kg": sum(fuel_u),
+            "distance_nm": sum(dist_u),
+            "cost": sum(_ceil(uav.cost_per_h * ks["cost"]) * self.flight_time[u]
+                        for u, uav in enumerate(uavs)),
+            "makespan_h": self.makespan,
+        }
+        assert set(self.objective) == set(OBJECTIVES)
+
+    def resolution(self, objective: str) -> float:
+        """How much a CP value may exceed the true value of its plan, at most."""
+        inst = self.instance
+        if objective == "uavs":
+            return 0.0
+        n_legs = len(inst.tasks) * max((t.uavs_required for t in inst.tasks), default=1) \
+            + len(inst.uavs)
+        per_ft = {"flight_time_h": 1, "makespan_h": 1,
+                  "distance_nm": max(u.loiter.speed_kt for u in inst.uavs) * self.value_scale[
+                      "distance_nm"] + 1,
+                  "fuel_kg": max(u.loiter.fuel_rate_kg_h for u in inst.uavs) * self.value_scale[
+                      "fuel_kg"] + 1,
+                  "cost": max(u.cost_per_h for u in inst.uavs) * self.value_scale["cost"] + 1}
+        units = 2 * len(inst.uavs) * per_ft[objective] + 2 * n_legs
+        return units * self.unit[objective]
+
+    def to_units(self, objective: str, value: float) -> int:
+        """The largest CP value whose real value is at most ``value``."""
+        return _floor(value / self.unit[objective])

@@ -1,0 +1,212 @@
+"""Solving the CP-SAT model: `optimize` (one or lexicographic objectives, bounds, hints)
+and the decoding of a CP solution into an evaluated `Plan`.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from enum import Enum
+
+from ortools.sat.python import cp_model
+
+from mpp.cp.model import DEPOT, MissionModel
+from mpp.errors import MppError
+from mpp.evaluate import Evaluation, evaluate
+from mpp.model import OBJECTIVES, Assignment, FrozenMap, Instance, Plan, TaskPlan, UavPlan
+from mpp.schedule import retime
+
+
+class Status(Enum):
+    """The outcome of a solve."""
+
+    OPTIMAL = "optimal"
+    """The plan is optimal (within the model's resolution) and the bound equals it."""
+    FEASIBLE = "feasible"
+    """A plan was found but not proven optimal within the time limit."""
+    INFEASIBLE = "infeasible"
+    """Proven: no plan satisfies the rules and the bounds."""
+    UNKNOWN = "unknown"
+    """The time limit came before any plan or proof."""
+
+
+@dataclass(frozen=True)
+class Result:
+    """A solve's outcome: the evaluated plan, and for the (first) objective its value and
+    the proven lower bound, both in the objective's own unit (the bound is CP-SAT's, less
+    the model's rounding resolution)."""
+
+    status: Status
+    objective: tuple[str, ...]
+    plan: Plan | None
+    evaluation: Evaluation | None
+    value: float | None
+    bound: float | None
+    cp_values: Mapping[str, int] | None
+    seconds: float
+
+    @property
+    def objectives(self) -> Mapping[str, float] | None:
+        return self.evaluation.objectives if self.evaluation else None
+
+
+def default_workers() -> int:
+    return max(1, min(8, os.cpu_count() or 1))
+
+
+class Solver:
+    """Solves one `MissionModel` repeatedly, each time on a clone with extra bounds."""
+
+    def __init__(self, instance: Instance, mission: MissionModel | None = None) -> None:
+        self.instance = instance
+        self.mission = mission or MissionModel(instance)
+
+    def solve(self, objective: Sequence[str], bounds: Mapping[str, int] | None = None, *,
+              time_limit: float | None = None, workers: int | None = None,
+              hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = ()
+              ) -> Result:
+        """Minimise ``objective`` lexicographically under CP-unit ``bounds``."""
+        began = time.perf_counter()
+        objective = tuple(objective)
+        for name in objective + tuple(bounds or ()):
+            if name not in OBJECTIVES:
+                raise MppError(f"unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
+        mm = self.mission
+        model = mm.model.clone()
+        for name, limit in (bounds or {}).items():
+            model.add(mm.objective[name] <= limit)
+        if hint is not None:
+            self._add_hint(model, hint)
+        if assumptions:
+            model.add_assumptions(assumptions)
+        solver = cp_model.CpSolver()
+        solver.parameters.num_workers = workers or default_workers()
+        status, bound_units, values = cp_model.UNKNOWN, None, None
+        for k, name in enumerate(objective):
+            if time_limit is not None:
+                remaining = time_limit - (time.perf_counter() - began)
+                solver.parameters.max_time_in_seconds = max(0.01, remaining)
+            model.minimize(mm.objective[name])
+            status = solver.solve(model)
+            if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+                break
+            values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
+            if k == 0:
+                bound_units = solver.best_objective_bound
+            solution = self._decode(solver)
+            if status != cp_model.OPTIMAL:
+                break
+            model.add(mm.objective[name] <= values[name])
+            model.clear_hints()
+            self._add_hint(model, solution)
+        return self._result(objective, status, values, bound_units, solution if values else None,
+                            time.perf_counter() - began, len(objective))
+
+    def _result(self, objective, status, values, bound_units, plan, seconds, stages) -> Result:
+        mm = self.mission
+        if values is None:
+            st = Status.INFEASIBLE if status == cp_model.INFEASIBLE else Status.UNKNOWN
+            return Result(st, objective, None, None, None, None, None, seconds)
+        verdict = evaluate(self.instance, plan)
+        if not verdict.feasible:
+            raise AssertionError(
+                "CP-SAT plan failed evaluate: " + "; ".join(map(str, verdict.violations)))
+        first = objective[0]
+        st = Status.OPTIMAL if status == cp_model.OPTIMAL else Status.FEASIBLE
+        bound = None
+        if bound_units is not None:  # CP values overestimate by at most the resolution
+            bound = min(verdict.objectives[first],
+                        bound_units * mm.unit[first] - mm.resolution(first))
+        return Result(st, objective, plan, verdict, verdict.objectives[first], bound,
+                      FrozenMap(values), seconds)
+
+    # ------------------------------------------------------------------ decode
+    def _decode(self, solver: cp_model.CpSolver) -> Plan:
+        """The plan of a CP solution, re-timed exactly within its CP return/flight times."""
+        mm, inst = self.mission, self.instance
+        q = mm.time_unit_h
+        succ: dict[tuple[int, int], tuple[int, str]] = {}
+        for arc in mm.arcs:
+            if solver.boolean_value(arc.literal):
+                succ[arc.u, arc.i] = (arc.j, arc.profile)
+        assigned: dict[int, dict[str, Assignment]] = {t: {} for t in range(len(inst.tasks))}
+        uav_plans: dict[str, UavPlan] = {}
+        return_by: dict[str, float] = {}
+        max_flight: dict[str, float] = {}
+        for u, uav in enumerate(inst.uavs):
+            if not solver.boolean_value(mm.fly[u]):
+                continue
+            gcs = next(inst.gcss[g].id for (uu, g), v in mm.gcs.items()
+                       if uu == u and solver.boolean_value(v))
+            sequence, node = [], DEPOT
+            while True:
+                node, profile = succ[u, node]
+                if node == DEPOT:
+                    break
+                t = mm.nodes[u][node - 1]
+                sensor = next(s for (tt, uu, s), v in mm.sensor.items()
+                              if tt == t and uu == u and solver.boolean_value(v))
+                assigned[t][uav.id] = Assignment(sensor, profile)
+                sequence.append(inst.tasks[t].id)
+            uav_plans[uav.id] = UavPlan(gcs, tuple(sequence), profile)
+            return_by[uav.id] = solver.value(mm.return_time[u]) * q
+            max_flight[uav.id] = solver.value(mm.flight_time[u]) * q
+        grid = {}
+        for t, task in enumerate(inst.tasks):
+            start = task.window[0] if task.fixed else solver.value(mm.start[t]) * q
+            grid[task.id] = TaskPlan(start, FrozenMap(assigned[t]))
+        plan = Plan(FrozenMap(grid), FrozenMap(uav_plans))
+        for slack in (0.0, 2 * q, 10 * q):
+            exact = retime(inst, plan,
+                           return_by={k: v + slack for k, v in return_by.items()},
+                           max_flight_h={k: v + slack for k, v in max_flight.items()})
+            if exact is not None:
+                return exact
+        return plan
+
+    def _add_hint(self, model: cp_model.CpModel, plan: Plan) -> None:
+        """Hint the decisions of ``plan`` (assignments, legs, profiles, GCSs)."""
+        mm, inst = self.mission, self.instance
+        on: set[int] = set()
+        for u, uav in enumerate(inst.uavs):
+            up = plan.uavs.get(uav.id)
+            flying = up is not None and bool(up.sequence)
+            model.add_hint(mm.fly[u], flying)
+            node_of = {t: k + 1 for k, t in enumerate(mm.nodes[u])}
+            if flying:
+                nodes = [node_of.get(inst.task_index[tid]) for tid in up.sequence]
+                if None in nodes:
+                    continue
+                profiles = [plan.tasks[tid].uavs[uav.id].profile for tid in up.sequence]
+                legs = zip([DEPOT, *nodes], [*nodes, DEPOT], [*profiles, up.return_profile],
+                           strict=True)
+                on |= {(u, i, j, p) for i, j, p in legs}  # type: ignore[arg-type]
+            for (uu, g), v in mm.gcs.items():
+                if uu == u:
+                    model.add_hint(v, flying and inst.gcss[g].id == up.gcs)
+        for (t, u), v in mm.x.items():
+            model.add_hint(v, inst.uavs[u].id in plan.tasks.get(
+                inst.tasks[t].id, TaskPlan(0, FrozenMap())).uavs)
+        for arc in mm.arcs:
+            model.add_hint(arc.literal, (arc.u, arc.i, arc.j, arc.profile) in on)
+
+
+def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping[str, float]
+             | None = None, *, time_limit: float | None = None, workers: int | None = None,
+             hint: Plan | None = None) -> Result:
+    """The best plan for ``objective`` (a name or a lexicographic list of names), with
+    every objective in ``bounds`` at most its value; the plan is checked by `evaluate`."""
+    from mpp.cp.explain import explain_infeasibility
+
+    names = [objective] if isinstance(objective, str) else list(objective)
+    solver = Solver(instance)
+    for name in [*names, *(bounds or {})]:
+        if name not in OBJECTIVES:
+            raise MppError(f"unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
+    units = {n: solver.mission.to_units(n, v) for n, v in (bounds or {}).items()}
+    result = solver.solve(names, units, time_limit=time_limit, workers=workers, hint=hint)
+    if result.status == Status.INFEASIBLE and not bounds:
+        explain_infeasibility(instance, time_limit=time_limit)
+    return result

@@ -1,0 +1,93 @@
+"""Start times for a plan whose decisions (who, in which order, how) are made.
+
+Given the assignments, sequences and profiles of a plan, the feasible start times form a
+simple temporal network: each leg's flight time separates consecutive tasks, the first
+departure is not before 0, fixed tasks start at their window, Allen relations are
+difference constraints. `retime` returns the plan with the earliest such times, within
+optional caps on each UAV's return time and flight time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import replace
+
+from mpp.model import ALLEN_CONDITIONS, FrozenMap, Instance, Plan
+from mpp.stn import ORIGIN, Network
+
+
+def leg_hours(instance: Instance, plan: Plan, uid: str) -> list[float]:
+    """Flight hours of each leg of ``uid``: to each task in sequence, then home."""
+    geo = instance.geometry
+    uav = instance.uav(uid)
+    up = plan.uavs[uid]
+    here = int(geo.base_point[instance.uav_index[uid]])
+    hours = []
+    for tid in up.sequence:
+        t = instance.task_index[tid]
+        prof = uav.profiles[plan.tasks[tid].uavs[uid].profile]
+        hours.append(geo.length_nm[here, geo.entry_point[t]] / prof.speed_kt)
+        here = int(geo.exit_point[t])
+    base = int(geo.base_point[instance.uav_index[uid]])
+    hours.append(geo.length_nm[here, base] / uav.profiles[up.return_profile].speed_kt)
+    return hours
+
+
+def network(instance: Instance, plan: Plan, *,
+            return_by: Mapping[str, float] | None = None,
+            max_flight_h: Mapping[str, float] | None = None) -> Network:
+    """The temporal network of ``plan``'s decisions, points indexed like the tasks."""
+    net = Network(len(instance.tasks))
+    index = instance.task_index
+    for t, task in enumerate(instance.tasks):
+        if task.fixed:
+            net.equal(t, ORIGIN, task.window[0])
+    for uid, up in plan.uavs.items():
+        if not up.sequence:
+            continue
+        hours = leg_hours(instance, plan, uid)
+        seq = [index[tid] for tid in up.sequence]
+        net.at_least(seq[0], ORIGIN, hours[0])
+        for k in range(1, len(seq)):
+            prev = seq[k - 1]
+            net.at_least(seq[k], prev, instance.tasks[prev].duration_h + hours[k])
+        last = seq[-1]
+        tail = instance.tasks[last].duration_h + hours[-1]
+        if return_by and uid in return_by:
+            net.at_most(last, ORIGIN, return_by[uid] - tail)
+        if max_flight_h and uid in max_flight_h:
+            net.at_most(last, seq[0], max_flight_h[uid] - tail - hours[0])
+    for dep in instance.dependencies:
+        if dep.type not in ALLEN_CONDITIONS:
+            continue
+        a, b = index[dep.a], index[dep.b]
+        point = {"start_a": (a, 0.0), "end_a": (a, instance.tasks[a].duration_h),
+                 "start_b": (b, 0.0), "end_b": (b, instance.tasks[b].duration_h)}
+        for lhs, op, rhs in ALLEN_CONDITIONS[dep.type]:
+            (tl, cl), (tr, cr) = point[lhs], point[rhs]
+            # x[tl] + cl (op) x[tr] + cr
+            if op == "<=":
+                net.at_least(tr, tl, cl - cr)
+            else:
+                net.equal(tr, tl, cl - cr)
+    return net
+
+
+def with_starts(instance: Instance, plan: Plan, starts: list[float]) -> Plan:
+    """``plan`` with the start times ``starts`` (indexed like the instance's tasks)."""
+    tasks = {tid: replace(tp, start_h=float(starts[instance.task_index[tid]]))
+             for tid, tp in plan.tasks.items()}
+    return Plan(FrozenMap(tasks), plan.uavs)
+
+
+def retime(instance: Instance, plan: Plan, *,
+           return_by: Mapping[str, float] | None = None,
+           max_flight_h: Mapping[str, float] | None = None) -> Plan | None:
+    """``plan`` with the earliest feasible start times, or None if there are none."""
+    starts = network(instance, plan, return_by=return_by, max_flight_h=max_flight_h).earliest()
+    if starts is None:
+        return None
+    return with_starts(instance, plan, starts)
+
+
+__all__ = ["leg_hours", "network", "retime", "with_starts"]
