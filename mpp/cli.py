@@ -49,6 +49,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
     p.set_defaults(run=_optimize)
 
+    p = sub.add_parser("front", help="the Pareto front: exact (CP-SAT) or GA")
+    p.add_argument("instance")
+    p.add_argument("--objectives", default="distance_nm,makespan_h",
+                   help="comma-separated objectives (default: distance_nm,makespan_h)")
+    p.add_argument("--method", choices=("exact", "ga"), default="exact")
+    p.add_argument("--time-limit", type=float, default=None, metavar="S")
+    p.add_argument("--workers", type=int, default=None, help="CP-SAT workers per solve")
+    p.add_argument("--seed", type=int, default=0, help="GA seed")
+    p.add_argument("--population", type=int, default=None, help="GA population (lambda)")
+    p.add_argument("--generations", type=int, default=None, help="GA generations")
+    p.add_argument("-o", "--output", metavar="FRONT.json", help="write the front here")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output")
+    p.set_defaults(run=_front)
+
     args = parser.parse_args(argv)
     try:
         return args.run(args)
@@ -59,6 +73,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("mpp: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader of our output went away (e.g. `| head`)
+        sys.stderr.close()
+        return EXIT_OK
 
 
 def _validate(args: argparse.Namespace) -> int:
@@ -122,6 +139,71 @@ def _optimize(args: argparse.Namespace) -> int:
         save_plan(args.output, result.plan, instance, force=True)
         print(f"plan written to {args.output}")
     return EXIT_OK
+
+
+def _objective_list(text: str) -> tuple[str, ...]:
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    for n in names:
+        if n not in OBJECTIVES:
+            raise MppError(f"--objectives: unknown objective {n!r} "
+                           f"(known: {', '.join(OBJECTIVES)})")
+    if not names or len(set(names)) != len(names):
+        raise MppError("--objectives: give one or more distinct objectives")
+    return names
+
+
+def _front(args: argparse.Namespace) -> int:
+    from mpp.errors import InfeasibleError
+    from mpp.io import save_front
+
+    instance = load_instance(args.instance)
+    objectives = _objective_list(args.objectives)
+    if args.output and not args.force and Path(args.output).exists():
+        raise MppError(f"{args.output}: exists already (use --force to overwrite)")
+    try:
+        if args.method == "exact":
+            front = _exact(instance, objectives, args)
+        else:
+            front = _ga(instance, objectives, args)
+    except InfeasibleError as exc:
+        print(f"{instance.name}: infeasible: {exc}")
+        return EXIT_INFEASIBLE
+    print(format_front(front))
+    if args.output:
+        save_front(args.output, front, instance, force=True)
+        print(f"front written to {args.output}", file=sys.stderr)
+    return EXIT_OK
+
+
+def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
+    from mpp.mobb import exact_front
+
+    def progress(result) -> None:
+        values = ", ".join(f"{n}={result.objectives[n]:.3f}" for n in objectives)
+        print(f"  point: {values}", file=sys.stderr, flush=True)
+
+    return exact_front(instance, objectives, time_limit=args.time_limit, workers=args.workers,
+                       on_point=progress)
+
+
+def _ga(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
+    from mpp.ga import nsga2
+
+    params = {k: v for k, v in (("population", args.population),
+                                ("generations", args.generations)) if v is not None}
+    result = nsga2(instance, objectives, seed=args.seed, time_limit=args.time_limit, **params)
+    return result.front
+
+
+def format_front(front) -> str:
+    """A table of a front: one row per point."""
+    lines = [f"{front.instance}: {len(front)} point(s), method {front.method}, "
+             f"exact {str(front.exact).lower()}"]
+    lines.append("  ".join(f"{n:>14}" for n in front.objectives) + "  uavs used")
+    for point, plan in zip(front.points, front.plans, strict=True):
+        used = " ".join(u for u, up in plan.uavs.items() if up.sequence)
+        lines.append("  ".join(f"{v:14.4f}" for v in point) + f"  {used}")
+    return "\n".join(lines)
 
 
 def evaluation_to_dict(verdict: Evaluation) -> dict:

@@ -4,6 +4,7 @@ computes the six objectives and a per-UAV timeline. Every solver's plans pass th
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from dataclasses import dataclass
 
@@ -216,6 +217,17 @@ def _timeline(instance: Instance, plan: Plan, uav: Uav, sequence: tuple[str, ...
             return None
         steps.append((instance.task(tid), tp.start_h, a))
     if ret is None:
+        return None
+    # Loading guarantees every leg a capable UAV needs; an incapable one may lack a path.
+    here = base
+    for task, _, _ in steps:
+        t = instance.task_index[task.id]
+        if math.isinf(geo.length_nm[here, geo.entry_point[t]]):
+            bad(4, f"UAV {uav.id} has no path around the NFZs to {task.id}", uav.id, task.id)
+            return None
+        here = int(geo.exit_point[t])
+    if math.isinf(geo.length_nm[here, base]):
+        bad(4, f"UAV {uav.id} has no path around the NFZs back to its base", uav.id)
         return None
 
     legs: list[Leg] = []

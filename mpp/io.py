@@ -22,6 +22,7 @@ import shapely
 from mpp import catalogue
 from mpp._checks import Reader, number
 from mpp.errors import InstanceError, MppError, PlanError
+from mpp.front import Front
 from mpp.model import (
     ALLEN_RELATIONS,
     VEHICLE_RELATIONS,
@@ -536,3 +537,52 @@ def plan_to_dict(plan: Plan, instance: Instance | None = None) -> dict:
         if objectives is not None:
             out["objectives"] = dict(objectives)
     return out
+
+
+# ----------------------------------------------------------------------------- front
+
+FRONT_FORMAT = "mpp-front/1"
+
+
+def front_to_dict(front: Front, instance: Instance) -> dict:
+    """The front as ``mpp-front/1`` JSON, each plan with its evaluated objectives."""
+    return {"format": FRONT_FORMAT, "instance": front.instance,
+            "objectives": list(front.objectives), "method": front.method,
+            "exact": front.exact, "points": [list(p) for p in front.points],
+            "plans": [plan_to_dict(p, instance) for p in front.plans],
+            "stats": dict(front.stats)}
+
+
+def front_from_dict(data: Any, instance: Instance) -> Front:
+    """Read an ``mpp-front/1`` object for ``instance``; raise `PlanError` if malformed."""
+    from mpp.model import OBJECTIVES
+
+    top = Reader(data, "front", PlanError)
+    if top.raw("format") != FRONT_FORMAT:
+        top.fail(f"'format' must be {FRONT_FORMAT!r}")
+    objectives = top.strings("objectives")
+    for name in objectives:
+        if name not in OBJECTIVES:
+            top.fail(f"unknown objective {name!r}")
+    points = []
+    for i, p in enumerate(top.array("points")):
+        if not isinstance(p, list) or len(p) != len(objectives):
+            top.fail(f"points[{i}] must hold {len(objectives)} numbers")
+        points.append(tuple(number(v, f"points[{i}]", top.fail) for v in p))
+    plans = [plan_from_dict(p, instance) for p in top.array("plans")]
+    if len(plans) != len(points):
+        top.fail(f"{len(points)} points but {len(plans)} plans")
+    exact = top.boolean("exact")
+    return Front(top.string("instance"), tuple(objectives), top.string("method"), exact,
+                 tuple(points), tuple(plans), FrozenMap(top.mapping("stats", {})))
+
+
+def load_front(path: str | os.PathLike, instance: Instance) -> Front:
+    """Load an ``mpp-front/1`` file for ``instance``."""
+    return front_from_dict(read_json(path, PlanError), instance)
+
+
+def save_front(path: str | os.PathLike, front: Front, instance: Instance, *,
+               force: bool = True) -> None:
+    """Write ``front`` atomically."""
+    write_json(path, front_to_dict(front, instance), force=force)

@@ -328,6 +328,10 @@ class MissionModel:
                      "cost": q / ks["cost"]}
         for u in range(len(uavs)):
             m.add(self.flight_time[u] == self.return_time[u] - self.departure[u])
+            # redundant but strong for the LP: flight time = legs + tasks + loiter >= legs + tasks
+            busy = sum(_floor(a.hours / q) * a.literal for a in self.arcs if a.u == u)
+            busy += sum(_floor(tasks[t].duration_h / q) * self.x[t, u] for t in self.nodes[u])
+            m.add(self.flight_time[u] >= busy)
         dist_u = [ _ceil(uav.loiter.speed_kt * ks["distance_nm"]) * self.flight_time[u]
                    for u, uav in enumerate(uavs)]
         fuel_u = [ _ceil(uav.loiter.fuel_rate_kg_h * ks["fuel_kg"]) * self.flight_time[u]

@@ -1,0 +1,58 @@
+"""Pareto fronts: the `Front` type every solver returns and the non-dominance filter."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from mpp.model import FrozenMap, Plan
+
+
+def dominates(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Whether ``a`` is no worse than ``b`` everywhere and better somewhere (minimising)."""
+    return all(x <= y for x, y in zip(a, b, strict=True)) and any(
+        x < y for x, y in zip(a, b, strict=True))
+
+
+def nondominated(points: Sequence[Sequence[float]]) -> list[int]:
+    """Indices of the non-dominated points, one per distinct vector, sorted by vector."""
+    order = sorted(range(len(points)), key=lambda i: tuple(points[i]))
+    kept: list[int] = []
+    for i in order:
+        p = tuple(points[i])
+        if kept and tuple(points[kept[-1]]) == p:
+            continue
+        if not any(dominates(points[k], p) for k in kept):
+            kept.append(i)
+    return kept
+
+
+@dataclass(frozen=True)
+class Front:
+    """Non-dominated plans of an instance on some objectives (``mpp-front/1``).
+
+    ``exact`` claims every Pareto-optimal point is here (up to the solver's resolution).
+    """
+
+    instance: str
+    objectives: tuple[str, ...]
+    method: str
+    exact: bool
+    points: tuple[tuple[float, ...], ...]
+    plans: tuple[Plan, ...]
+    stats: Mapping[str, Any] = field(default_factory=FrozenMap)
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    @classmethod
+    def from_plans(cls, instance: str, objectives: Sequence[str], method: str, exact: bool,
+                   evaluated: Sequence[tuple[Mapping[str, float], Plan]],
+                   stats: Mapping[str, Any] | None = None) -> Front:
+        """The front of ``(objectives, plan)`` pairs: dominated and repeated ones dropped."""
+        vectors = [tuple(float(obj[n]) for n in objectives) for obj, _ in evaluated]
+        keep = nondominated(vectors)
+        return cls(instance, tuple(objectives), method, exact,
+                   tuple(vectors[i] for i in keep), tuple(evaluated[i][1] for i in keep),
+                   FrozenMap(stats or {}))

@@ -1,0 +1,326 @@
+"""The paper's Algorithm 1 (MOGA-CSP) on DEAP: `nsga2(instance, objectives, seed=...)`.
+
+One generation: the ``mu`` best of the population by NSGA-II order are the parents;
+``lambda_ - mu`` children are bred from pairs drawn by a roulette wheel over them (linear
+rank weights), crossed with `cx_chromosome` (probability ``cxpb``) and mutated with
+`mut_chromosome` (probability ``mutpb`` per child), so parents and children together
+number ``lambda_`` as in Algorithm 1; NSGA-II survival (`sel_nsga2`) then keeps
+``population`` of the old population and the children (mu + lambda elitism). The run stops
+after ``generations`` generations, or earlier when the population's feasible Pareto front
+(its set of objective vectors) has been the same, and non-empty, for ``stop_generations``
+consecutive generations.
+
+Everything random is drawn from one ``random.Random(seed)``; fitness is evaluated through a
+pluggable map (builtin or `ProcessMap`) and cached by genes, so a seed gives one result.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import random
+import time
+from collections import OrderedDict
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from mpp.evaluate import evaluate
+from mpp.ga._creator import fitness_class
+from mpp.ga.encoding import Chromosome
+from mpp.ga.fitness import PENALTY, ChromosomeFitness, MapFn, Outcome, Repair
+from mpp.ga.operators import cx_chromosome, mut_chromosome
+from mpp.ga.result import Front, GAResult, GenerationStats, Statistics
+from mpp.ga.selection import SORTS, sel_nsga2, sel_roulette_ranked
+from mpp.indicators import hypervolume_gap
+from mpp.model import OBJECTIVES, Instance, Plan
+
+log = logging.getLogger("mpp.ga")
+
+
+@dataclass(frozen=True, slots=True)
+class GAParams:
+    """The GA's parameters; the defaults are the paper's (Algorithm 1, section 6).
+
+    Raises `ValueError` on construction when a value is out of range.
+    """
+
+    population: int = 1000
+    """Individuals kept by NSGA-II survival each generation (and drawn initially)."""
+    mu: int = 100
+    """Parents: the best of the population by NSGA-II order."""
+    lambda_: int = 1000
+    """Parents plus children per generation (``lambda_ - mu`` children are bred)."""
+    generations: int = 300
+    """At most this many generations after the initial population."""
+    stop_generations: int = 10
+    """Stop when the front is unchanged for this many consecutive generations."""
+    cxpb: float = 1.0
+    """Probability that a pair of parents is crossed (else copied)."""
+    mutpb: float = 0.1
+    """Probability that a child is mutated (the paper's mutation probability)."""
+    indpb: float | None = None
+    """Per-gene mutation probability; None: one gene per part on average."""
+    nd: str = "moocore"
+    """Non-dominated sort of NSGA-II survival: ``'standard'``, ``'log'`` or ``'moocore'``."""
+    right_shift: bool = True
+    """Decode with the right-shifted schedule (see `mpp.ga.decode`), not the earliest."""
+    penalty: float = PENALTY
+    """Objective value of an infeasible plan, plus its number of violations."""
+    lamarckian: bool = True
+    """Write a repaired plan's encoding back into the individual."""
+    cache_size: int = 200_000
+    """Fitness outcomes remembered by genes (least recently used are dropped)."""
+
+    def __post_init__(self) -> None:
+        for name in ("population", "mu", "lambda_"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"GAParams.{name} must be >= 1, not {getattr(self, name)}")
+        if self.mu > self.population:
+            raise ValueError(f"GAParams.mu ({self.mu}) exceeds population ({self.population})")
+        if self.lambda_ <= self.mu:
+            raise ValueError(f"GAParams.lambda_ ({self.lambda_}) must exceed mu ({self.mu})")
+        if self.generations < 0 or self.stop_generations < 1:
+            raise ValueError("GAParams.generations must be >= 0 and stop_generations >= 1")
+        for name in ("cxpb", "mutpb"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"GAParams.{name} must be in [0, 1], not {getattr(self, name)}")
+        if self.indpb is not None and not 0.0 <= self.indpb <= 1.0:
+            raise ValueError(f"GAParams.indpb must be in [0, 1] or None, not {self.indpb}")
+        if self.nd not in SORTS:
+            raise ValueError(f"GAParams.nd must be one of {', '.join(SORTS)}, not {self.nd!r}")
+        if not self.penalty > 0 or self.cache_size < 0:
+            raise ValueError("GAParams.penalty must be > 0 and cache_size >= 0")
+
+
+def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
+          params: GAParams | None = None, repair: Repair | None = None,
+          polish: Repair | None = None, exact: np.ndarray | Sequence[Sequence[float]] | None = None,
+          map_fn: MapFn | None = None, initial: Sequence[Plan] = (),
+          **overrides: object) -> GAResult:
+    """Run MOGA-CSP on ``instance`` minimising ``objectives`` (names of `OBJECTIVES`).
+
+    Parameters
+    ----------
+    instance
+        The mission.
+    objectives
+        Any non-empty subset of the six objective names; the front's points follow it.
+    seed
+        Seed of the run's only random generator: one seed, one result.
+    params, **overrides
+        `GAParams`, or its fields as keywords (``population=200``), or both (keywords win).
+    repair
+        ``repair(instance, plan) -> Plan | None``, called on every infeasible decoded plan
+        (see `mpp.ga.fitness`); e.g. the CP-SAT completion oracle.
+    polish
+        ``polish(instance, plan) -> Plan | None``, called once on each plan of the final
+        front; feasible answers join the front, which is then filtered again.
+    exact
+        The exact front's points (same objectives), to report the hypervolume gap per
+        generation.
+    map_fn
+        How fitness is mapped over new chromosomes: the builtin ``map`` (default) or a
+        `ProcessMap`.
+    initial
+        Plans to seed the initial population with (encoded; they replace random ones).
+
+    Returns
+    -------
+    GAResult
+        The feasible non-dominated front of the last population, per-generation statistics.
+
+    Raises
+    ------
+    ValueError
+        For unknown or repeated objectives or bad parameters.
+    InfeasibleError
+        When some task has fewer capable UAVs than it requires.
+    """
+    objectives = _check_objectives(objectives)
+    known = {f.name for f in fields(GAParams)}
+    unknown = set(overrides) - known
+    if unknown:
+        raise ValueError(f"unknown GA parameters: {', '.join(sorted(unknown))}")
+    base = params or GAParams()
+    p = GAParams(**{**{f.name: getattr(base, f.name) for f in fields(GAParams)}, **overrides})
+    exact_arr = None if exact is None else np.asarray(exact, dtype=float)
+    if exact_arr is not None and (exact_arr.ndim != 2 or exact_arr.shape[1] != len(objectives)):
+        raise ValueError(f"the exact front must be (n, {len(objectives)}), not {exact_arr.shape}")
+
+    started = time.perf_counter()
+    rng = random.Random(seed)
+    fitness = ChromosomeFitness(instance, objectives, repair=repair,
+                                right_shift=p.right_shift, penalty=p.penalty)
+    space = fitness.space
+    run = _Run(fitness, fitness_class(len(objectives)), map_fn or map, p)
+
+    pop = [space.encode(plan) for plan in initial][: p.population]
+    pop += [space.random(rng) for _ in range(p.population - len(pop))]
+    stats = Statistics()
+    evaluations = run.evaluate(pop)
+    front = _front_keys(pop, run)
+    stats.rows.append(run.stats(0, evaluations, pop, front, exact_arr, started))
+
+    unchanged, converged, gen = 0, False, 0
+    n_children = p.lambda_ - p.mu
+    for gen in range(1, p.generations + 1):
+        parents = sel_nsga2(pop, p.mu, p.nd)
+        children: list[Chromosome] = []
+        while len(children) < n_children:
+            a, b = (c.copy() for c in sel_roulette_ranked(parents, 2, rng))
+            if rng.random() < p.cxpb:
+                cx_chromosome(a, b, rng)
+            for child in (a, b):
+                if rng.random() < p.mutpb:
+                    mut_chromosome(child, space, rng, p.indpb)
+                del child.fitness.values
+            children.extend((a, b))
+        children = children[:n_children]
+        evaluations = run.evaluate(children)
+        pop = sel_nsga2(pop + children, p.population, p.nd)
+        new_front = _front_keys(pop, run)
+        unchanged = unchanged + 1 if new_front and new_front == front else 0
+        front = new_front
+        stats.rows.append(run.stats(gen, evaluations, pop, front, exact_arr, started))
+        log.debug("generation %d: %s", gen, stats.rows[-1])
+        if unchanged >= p.stop_generations:
+            converged = True
+            break
+
+    result_front = _final_front(pop, run, instance, objectives, polish)
+    return GAResult(result_front, stats, gen, run.total, converged,
+                    time.perf_counter() - started, seed)
+
+
+def _check_objectives(objectives: Sequence[str]) -> tuple[str, ...]:
+    """The objective names as a tuple, or `ValueError`."""
+    if isinstance(objectives, str):
+        objectives = (objectives,)
+    names = tuple(objectives)
+    if not names:
+        raise ValueError("choose at least one objective")
+    bad = [n for n in names if n not in OBJECTIVES]
+    if bad:
+        raise ValueError(f"unknown objectives {bad} (known: {', '.join(OBJECTIVES)})")
+    if len(set(names)) != len(names):
+        raise ValueError(f"objectives repeated: {names}")
+    return names
+
+
+class _Run:
+    """The mutable state of one run: the fitness cache and evaluation counts."""
+
+    def __init__(self, fitness: ChromosomeFitness, fitness_cls: type, map_fn: MapFn,
+                 params: GAParams) -> None:
+        self.fitness = fitness
+        self.fitness_cls = fitness_cls
+        self.map_fn = map_fn
+        self.params = params
+        self.cache: OrderedDict[tuple, Outcome] = OrderedDict()
+        self.total = 0
+
+    def evaluate(self, individuals: list[Chromosome]) -> int:
+        """Give every individual its fitness; returns how many were newly evaluated."""
+        keys = [ind.key() for ind in individuals]
+        found: dict[tuple, Outcome] = {}
+        todo: dict[tuple, Chromosome] = {}
+        for ind, key in zip(individuals, keys, strict=True):
+            if key in found or key in todo:
+                continue
+            if key in self.cache:
+                self.cache.move_to_end(key)
+                found[key] = self.cache[key]
+            else:
+                todo[key] = Chromosome(list(ind.uavs), list(ind.order), list(ind.gcs),
+                                       list(ind.profiles), list(ind.sensors),
+                                       list(ind.returns))
+        for key, outcome in zip(todo, self.map_fn(self.fitness, list(todo.values())),
+                                strict=True):
+            found[key] = self.cache[key] = outcome
+        while len(self.cache) > self.params.cache_size:
+            self.cache.popitem(last=False)
+        for ind, key in zip(individuals, keys, strict=True):
+            outcome = found[key]
+            if self.params.lamarckian and outcome.genes is not None:
+                g = outcome.genes
+                ind.uavs, ind.order, ind.gcs = list(g.uavs), list(g.order), list(g.gcs)
+                ind.profiles, ind.sensors = list(g.profiles), list(g.sensors)
+                ind.returns = list(g.returns)
+            if ind.fitness is None:
+                ind.fitness = self.fitness_cls()
+            ind.fitness.values = outcome.values
+            ind.fitness.outcome = outcome
+        self.total += len(todo)
+        return len(todo)
+
+    @staticmethod
+    def outcome(ind: Chromosome) -> Outcome:
+        """The outcome of an evaluated individual."""
+        return ind.fitness.outcome
+
+    def stats(self, gen: int, evaluations: int, pop: list[Chromosome], front: frozenset,
+              exact: np.ndarray | None, started: float) -> GenerationStats:
+        """The statistics row of generation ``gen``."""
+        feasible = sum(self.outcome(ind).feasible for ind in pop) / len(pop)
+        gap = math.nan
+        if exact is not None:
+            gap = hypervolume_gap(np.array(sorted(front)).reshape(-1, exact.shape[1]), exact) \
+                if front else 1.0
+        return GenerationStats(gen, evaluations, feasible, len(front), gap,
+                               time.perf_counter() - started)
+
+
+def _nondominated(points: list[tuple[float, ...]]) -> list[int]:
+    """Indices of the points no other point dominates (minimising), first of equals only."""
+    arr = np.asarray(points, dtype=float)
+    try:
+        import moocore
+    except ImportError:  # pragma: no cover - exercised only without moocore
+        moocore = None
+    if moocore is not None:
+        return [int(i) for i in np.flatnonzero(moocore.is_nondominated(arr, keep_weakly=False))]
+    keep = []
+    seen: set[tuple[float, ...]] = set()
+    for i, pt in enumerate(points):
+        if pt in seen:
+            continue
+        dominated = np.any(np.all(arr <= arr[i], axis=1) & np.any(arr < arr[i], axis=1))
+        if not dominated:
+            keep.append(i)
+            seen.add(pt)
+    return keep
+
+
+def _front_keys(pop: list[Chromosome], run: _Run) -> frozenset[tuple[float, ...]]:
+    """The objective vectors of the population's feasible non-dominated front."""
+    points = [tuple(ind.fitness.values) for ind in pop if run.outcome(ind).feasible]
+    return frozenset(points[i] for i in _nondominated(points)) if points else frozenset()
+
+
+def _final_front(pop: list[Chromosome], run: _Run, instance: Instance,
+                 objectives: tuple[str, ...], polish: Repair | None) -> Front:
+    """The feasible non-dominated plans of ``pop`` (polished when asked), sorted."""
+    points: list[tuple[float, ...]] = []
+    plans: list[Plan] = []
+    for ind in pop:
+        outcome = run.outcome(ind)
+        if outcome.feasible:
+            points.append(tuple(ind.fitness.values))
+            plans.append(outcome.plan or run.fitness.decoder(ind).plan)
+    keep = _nondominated(points) if points else []
+    points, plans = [points[i] for i in keep], [plans[i] for i in keep]
+    if polish is not None:
+        for plan in list(plans):
+            better = polish(instance, plan)
+            if better is None:
+                continue
+            verdict = evaluate(instance, better)
+            if verdict.feasible:
+                points.append(tuple(float(verdict.objectives[n]) for n in objectives))
+                plans.append(better)
+        keep = _nondominated(points) if points else []
+        points, plans = [points[i] for i in keep], [plans[i] for i in keep]
+    order = sorted(range(len(points)), key=points.__getitem__)
+    return Front(objectives, tuple(points[i] for i in order), tuple(plans[i] for i in order))
