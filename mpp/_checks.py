@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 import math
 from collections.abc import Mapping
 from typing import Any
@@ -20,6 +21,15 @@ class Reader:
         if not isinstance(data, Mapping):
             self.fail(f"must be a JSON object, not {_kind(data)}")
         self.data: Mapping[str, Any] = data
+
+    def reject_typos(self, known: tuple[str, ...]) -> None:
+        """Reject a key that looks like a misspelt known key (other extra keys are kept
+        for tools that annotate files, and ignored)."""
+        for key in self.data:
+            if key not in known:
+                close = difflib.get_close_matches(str(key), known, n=1, cutoff=0.8)
+                if close:
+                    self.fail(f"unknown field {key!r} (did you mean {close[0]!r}?)")
 
     def fail(self, rule: str) -> None:
         raise self.error(f"{self.where}: {rule}")

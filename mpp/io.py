@@ -105,6 +105,8 @@ def save_plan(path: str | os.PathLike, plan: Plan, instance: Instance, *,
 def instance_from_dict(data: Any) -> Instance:
     """Build a validated `Instance` from parsed JSON; raise `InstanceError` otherwise."""
     top = Reader(data, "instance", InstanceError)
+    top.reject_typos(("format", "name", "description", "sensors", "task_kinds", "uav_types",
+                      "uavs", "gcss", "nfzs", "tasks", "dependencies"))
     if top.has("format") and top.raw("format") != INSTANCE_FORMAT:
         top.fail(f"'format' must be {INSTANCE_FORMAT!r}, not {top.raw('format')!r}")
     name = top.string("name")
@@ -269,6 +271,8 @@ def _point(value: Any, where: str) -> Point:
 def _uav(r: Reader, types: Mapping[str, dict], speeds: Mapping[str, float]) -> Uav:
     uid = r.string("id")
     r.where = f"{r.where} (UAV {uid!r})"
+    r.reject_typos(("id", "type", "base", "fuel_kg", *UAV_FIELDS, "sensors", "profiles",
+                    "loiter"))
     type_name = r.string("type")
     if type_name not in types:
         r.fail(f"unknown UAV type {type_name!r} (known: {', '.join(types)})")
@@ -286,6 +290,7 @@ def _uav(r: Reader, types: Mapping[str, dict], speeds: Mapping[str, float]) -> U
 def _gcs(r: Reader, types: Mapping[str, dict]) -> Gcs:
     gid = r.string("id")
     r.where = f"{r.where} (GCS {gid!r})"
+    r.reject_typos(("id", "position", "max_uavs", "types", "coverage_nm"))
     allowed = r.strings("types")
     for t in allowed:
         if t not in types:
@@ -319,6 +324,7 @@ def _nfz(r: Reader) -> Nfz:
 def _task(r: Reader, kinds: Mapping[str, TaskKind]) -> Task:
     tid = r.string("id")
     r.where = f"{r.where} (task {tid!r})"
+    r.reject_typos(("id", "kind", "geometry", "window", "duration_h", "uavs_required"))
     kind = r.string("kind")
     if kind not in kinds:
         r.fail(f"unknown task kind {kind!r} (known: {', '.join(kinds)})")
@@ -368,6 +374,7 @@ def _task(r: Reader, kinds: Mapping[str, TaskKind]) -> Task:
 
 
 def _dependency(r: Reader, tasks: Mapping[str, Task]) -> Dependency:
+    r.reject_typos(("type", "a", "b"))
     dtype = r.string("type")
     if dtype not in ALLEN_RELATIONS + VEHICLE_RELATIONS:
         r.fail(f"unknown dependency type {dtype!r} "

@@ -11,7 +11,7 @@ from collections.abc import Callable, Sequence
 from ortools.sat.python import cp_model
 
 from mpp.cp.model import DEPOT
-from mpp.cp.solve import Solver, default_workers
+from mpp.cp.solve import Solver, configure
 from mpp.model import Instance, Plan
 
 DECISIONS = ("assignments", "orders", "gcss", "profiles", "sensors")
@@ -28,8 +28,7 @@ class Completer:
         self.model = self.solver.mission.model.clone()
         self.model.minimize(self.solver.mission.objective[objective])
         self.cp = cp_model.CpSolver()
-        self.cp.parameters.max_time_in_seconds = time_limit
-        self.cp.parameters.num_workers = workers or default_workers()
+        configure(self.cp, workers, time_limit)
         self.calls = 0
 
     def complete(self, plan: Plan, fix: Sequence[str] = ("assignments", "orders")

@@ -12,6 +12,7 @@ from ortools.sat.python import cp_model
 
 from mpp.cp.model import MissionModel
 from mpp.cp.precheck import precheck
+from mpp.cp.solve import configure
 from mpp.errors import InfeasibleError
 from mpp.model import Instance
 
@@ -24,9 +25,7 @@ def infeasible_core(instance: Instance, time_limit: float | None = None) -> list
     names = list(mission.groups)
     model.add_assumptions([mission.groups[n] for n in names])
     solver = cp_model.CpSolver()
-    solver.parameters.num_workers = 1  # cores need a single worker
-    if time_limit is not None:
-        solver.parameters.max_time_in_seconds = time_limit
+    configure(solver, 1, time_limit)  # infeasible cores need a single worker
     status = solver.solve(model)
     if status != cp_model.INFEASIBLE:
         return None

@@ -4,7 +4,6 @@ and the decoding of a CP solution into an evaluated `Plan`.
 
 from __future__ import annotations
 
-import os
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -53,7 +52,19 @@ class Result:
 
 
 def default_workers() -> int:
-    return max(1, min(8, os.cpu_count() or 1))
+    """CP-SAT's portfolio of 8 workers: faster than one per core even on 2 cores
+    (docs/benchmarks.md)."""
+    return 8
+
+
+def configure(solver: cp_model.CpSolver, workers: int | None,
+              time_limit: float | None = None) -> None:
+    """The parameters every mpp solve uses: LP-heavy linearisation (level 2 proves the
+    flight-time-based objectives several times faster), the worker count and time limit."""
+    solver.parameters.num_workers = workers or default_workers()
+    solver.parameters.linearization_level = 2
+    if time_limit is not None:
+        solver.parameters.max_time_in_seconds = max(0.01, time_limit)
 
 
 class Solver:
@@ -82,7 +93,7 @@ class Solver:
         if assumptions:
             model.add_assumptions(assumptions)
         solver = cp_model.CpSolver()
-        solver.parameters.num_workers = workers or default_workers()
+        configure(solver, workers)
         status, bound_units, values = cp_model.UNKNOWN, None, None
         for k, name in enumerate(objective):
             if time_limit is not None:
