@@ -57,8 +57,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--time-limit", type=float, default=None, metavar="S")
     p.add_argument("--workers", type=int, default=None, help="CP-SAT workers per solve")
     p.add_argument("--seed", type=int, default=0, help="GA seed")
-    p.add_argument("--population", type=int, default=None, help="GA population (lambda)")
+    p.add_argument("--population", type=int, default=None,
+                   help="GA population and lambda (mu becomes a tenth of it)")
     p.add_argument("--generations", type=int, default=None, help="GA generations")
+    p.add_argument("--preset", choices=("fast", "paper"), default="fast",
+                   help="GA parameters: 'fast' (GAParams.fast, tuned against the exact "
+                        "fronts) or 'paper' (population 1000); default fast")
+    p.add_argument("--repair", action="store_true",
+                   help="GA: complete infeasible plans with CP-SAT (mpp.cp.complete)")
     p.add_argument("-o", "--output", metavar="FRONT.json", help="write the front here")
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
     p.set_defaults(run=_front)
@@ -187,11 +193,32 @@ def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Names
 
 
 def _ga(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
-    from mpp.ga import nsga2
+    from mpp.ga import GAParams, nsga2
 
-    params = {k: v for k, v in (("population", args.population),
-                                ("generations", args.generations)) if v is not None}
-    result = nsga2(instance, objectives, seed=args.seed, time_limit=args.time_limit, **params)
+    params = GAParams.fast() if args.preset == "fast" else GAParams()
+    changes: dict[str, object] = {}
+    if args.population is not None:
+        changes.update(population=args.population, lambda_=args.population,
+                       mu=max(1, min(params.mu, args.population // 10)))
+        if params.initial_population is not None:
+            changes["initial_population"] = max(params.initial_population, args.population)
+    if args.generations is not None:
+        changes["generations"] = args.generations
+    repair = None
+    if args.repair:
+        from mpp.cp.complete import repair_oracle
+
+        repair = repair_oracle(instance, objectives[0])
+
+    def progress(row) -> None:
+        print(f"  generation {row.generation}: {row.evaluations} evaluations, "
+              f"{row.feasible_share:.0%} feasible, front {row.front_size}, "
+              f"{row.seconds:.1f} s", file=sys.stderr, flush=True)
+
+    result = nsga2(instance, objectives, seed=args.seed, time_limit=args.time_limit,
+                   params=params, repair=repair, progress=progress, **changes)
+    if result.interrupted:
+        print("  interrupted: the front of the last complete generation", file=sys.stderr)
     return result.front
 
 

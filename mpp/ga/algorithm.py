@@ -21,22 +21,26 @@ import math
 import random
 import time
 from collections import OrderedDict
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, fields
 
 import numpy as np
 
 from mpp.evaluate import evaluate
+from mpp.front import Front
 from mpp.ga._creator import fitness_class
 from mpp.ga.encoding import Chromosome
 from mpp.ga.fitness import PENALTY, ChromosomeFitness, MapFn, Outcome, Repair
-from mpp.ga.operators import cx_chromosome, mut_chromosome
-from mpp.ga.result import Front, GAResult, GenerationStats, Statistics
+from mpp.ga.operators import cx_chromosome, mut_chromosome, mut_swap_uavs
+from mpp.ga.result import GAResult, GenerationStats, Statistics
 from mpp.ga.selection import SORTS, sel_nsga2, sel_roulette_ranked
 from mpp.indicators import hypervolume_gap
-from mpp.model import OBJECTIVES, Instance, Plan
+from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 log = logging.getLogger("mpp.ga")
+
+METHOD = "moga-csp"
+"""The ``method`` of the fronts the GA writes."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -47,7 +51,10 @@ class GAParams:
     """
 
     population: int = 1000
-    """Individuals kept by NSGA-II survival each generation (and drawn initially)."""
+    """Individuals kept by NSGA-II survival each generation."""
+    initial_population: int | None = None
+    """Individuals drawn (and evaluated) for generation 0, of which NSGA-II keeps
+    ``population``; None: ``population``. A wide random start at little cost."""
     mu: int = 100
     """Parents: the best of the population by NSGA-II order."""
     lambda_: int = 1000
@@ -60,6 +67,8 @@ class GAParams:
     """Probability that a pair of parents is crossed (else copied)."""
     mutpb: float = 0.1
     """Probability that a child is mutated (the paper's mutation probability)."""
+    swap_pb: float = 0.0
+    """Probability that a child also gets `mut_swap_uavs` (not in the paper: 0)."""
     indpb: float | None = None
     """Per-gene mutation probability; None: one gene per part on average."""
     nd: str = "moocore"
@@ -73,17 +82,32 @@ class GAParams:
     cache_size: int = 200_000
     """Fitness outcomes remembered by genes (least recently used are dropped)."""
 
+    @classmethod
+    def fast(cls, **changes: object) -> GAParams:
+        """The preset tuned against the exact fronts of ``instances/`` (docs/ga_vs_exact.md):
+        population 200 (lambda 200, mu 20), every child mutated, the UAV-swap mutation on
+        a fifth of the children, at most 60 generations, stopping after 20 unchanged ones:
+        at most 200 + 60 * 180 = 11,000 evaluations, a tenth of the paper's budget
+        (population 1000 for up to 122 generations). ``changes`` override fields."""
+        preset: dict[str, object] = {"population": 200, "mu": 20, "lambda_": 200,
+                                     "generations": 60, "stop_generations": 20,
+                                     "mutpb": 1.0, "swap_pb": 0.2}
+        return cls(**{**preset, **changes})
+
     def __post_init__(self) -> None:
         for name in ("population", "mu", "lambda_"):
             if getattr(self, name) < 1:
                 raise ValueError(f"GAParams.{name} must be >= 1, not {getattr(self, name)}")
+        if self.initial_population is not None and self.initial_population < self.population:
+            raise ValueError(f"GAParams.initial_population ({self.initial_population}) is "
+                             f"below population ({self.population})")
         if self.mu > self.population:
             raise ValueError(f"GAParams.mu ({self.mu}) exceeds population ({self.population})")
         if self.lambda_ <= self.mu:
             raise ValueError(f"GAParams.lambda_ ({self.lambda_}) must exceed mu ({self.mu})")
         if self.generations < 0 or self.stop_generations < 1:
             raise ValueError("GAParams.generations must be >= 0 and stop_generations >= 1")
-        for name in ("cxpb", "mutpb"):
+        for name in ("cxpb", "mutpb", "swap_pb"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"GAParams.{name} must be in [0, 1], not {getattr(self, name)}")
         if self.indpb is not None and not 0.0 <= self.indpb <= 1.0:
@@ -98,6 +122,8 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
           params: GAParams | None = None, repair: Repair | None = None,
           polish: Repair | None = None, exact: np.ndarray | Sequence[Sequence[float]] | None = None,
           map_fn: MapFn | None = None, initial: Sequence[Plan] = (),
+          time_limit: float | None = None,
+          progress: Callable[[GenerationStats], None] | None = None,
           **overrides: object) -> GAResult:
     """Run MOGA-CSP on ``instance`` minimising ``objectives`` (names of `OBJECTIVES`).
 
@@ -125,11 +151,20 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
         `ProcessMap`.
     initial
         Plans to seed the initial population with (encoded; they replace random ones).
+    time_limit
+        Seconds; the run stops at the end of the first generation that passes it (None:
+        no limit). A time limit makes a run depend on the machine's speed.
+    progress
+        Called with each generation's `GenerationStats` row (generation 0 included).
+
+    On KeyboardInterrupt the run stops and returns the front of the last fully evaluated
+    population (``GAResult.interrupted``; ``polish`` is then skipped).
 
     Returns
     -------
     GAResult
-        The feasible non-dominated front of the last population, per-generation statistics.
+        The feasible non-dominated front of the last population (an `mpp.front.Front`,
+        method ``"moga-csp"``, not exact), per-generation statistics.
 
     Raises
     ------
@@ -150,48 +185,76 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
         raise ValueError(f"the exact front must be (n, {len(objectives)}), not {exact_arr.shape}")
 
     started = time.perf_counter()
+    deadline = None if time_limit is None else started + time_limit
     rng = random.Random(seed)
     fitness = ChromosomeFitness(instance, objectives, repair=repair,
                                 right_shift=p.right_shift, penalty=p.penalty)
     space = fitness.space
     run = _Run(fitness, fitness_class(len(objectives)), map_fn or map, p)
-
-    pop = [space.encode(plan) for plan in initial][: p.population]
-    pop += [space.random(rng) for _ in range(p.population - len(pop))]
     stats = Statistics()
-    evaluations = run.evaluate(pop)
-    front = _front_keys(pop, run)
-    stats.rows.append(run.stats(0, evaluations, pop, front, exact_arr, started))
+    pop: list[Chromosome] = []
+    unchanged, converged, interrupted, timed_out, gen = 0, False, False, False, 0
+    try:
+        size = p.initial_population or p.population
+        initial_pop = [space.encode(plan) for plan in initial][:size]
+        initial_pop += [space.random(rng) for _ in range(size - len(initial_pop))]
+        evaluations = run.evaluate(initial_pop)
+        pop = initial_pop if size == p.population else sel_nsga2(initial_pop, p.population,
+                                                                 p.nd)
+        front = _front_keys(pop, run)
+        _record(stats, run.stats(0, evaluations, pop, front, exact_arr, started), progress)
+        n_children = p.lambda_ - p.mu
+        for gen in range(1, p.generations + 1):
+            if deadline is not None and time.perf_counter() >= deadline:
+                timed_out, gen = True, gen - 1
+                break
+            parents = sel_nsga2(pop, p.mu, p.nd)
+            children: list[Chromosome] = []
+            while len(children) < n_children:
+                a, b = (c.copy() for c in sel_roulette_ranked(parents, 2, rng))
+                if rng.random() < p.cxpb:
+                    cx_chromosome(a, b, rng)
+                for child in (a, b):
+                    if rng.random() < p.mutpb:
+                        mut_chromosome(child, space, rng, p.indpb)
+                    if p.swap_pb and rng.random() < p.swap_pb:
+                        mut_swap_uavs(child, space, rng)
+                    del child.fitness.values
+                children.extend((a, b))
+            children = children[:n_children]
+            evaluations = run.evaluate(children)
+            pop = sel_nsga2(pop + children, p.population, p.nd)
+            new_front = _front_keys(pop, run)
+            unchanged = unchanged + 1 if new_front and new_front == front else 0
+            front = new_front
+            _record(stats, run.stats(gen, evaluations, pop, front, exact_arr, started),
+                    progress)
+            if unchanged >= p.stop_generations:
+                converged = True
+                break
+    except KeyboardInterrupt:
+        # ``pop`` is only ever rebound to a fully evaluated population: return its front.
+        interrupted = True
+        gen = stats.rows[-1].generation if stats.rows else 0
+        log.info("interrupted after generation %d", gen)
+    seconds = time.perf_counter() - started
+    run_stats = {"generations": gen, "evaluations": run.total, "seconds": round(seconds, 3),
+                 "seed": seed, "converged": converged, "interrupted": interrupted,
+                 "population": p.population, "mu": p.mu, "lambda": p.lambda_,
+                 "repair": repair is not None}
+    result_front = _final_front(pop, run, instance, objectives,
+                                None if interrupted else polish, run_stats)
+    return GAResult(result_front, stats, gen, run.total, converged, seconds, seed,
+                    interrupted, timed_out)
 
-    unchanged, converged, gen = 0, False, 0
-    n_children = p.lambda_ - p.mu
-    for gen in range(1, p.generations + 1):
-        parents = sel_nsga2(pop, p.mu, p.nd)
-        children: list[Chromosome] = []
-        while len(children) < n_children:
-            a, b = (c.copy() for c in sel_roulette_ranked(parents, 2, rng))
-            if rng.random() < p.cxpb:
-                cx_chromosome(a, b, rng)
-            for child in (a, b):
-                if rng.random() < p.mutpb:
-                    mut_chromosome(child, space, rng, p.indpb)
-                del child.fitness.values
-            children.extend((a, b))
-        children = children[:n_children]
-        evaluations = run.evaluate(children)
-        pop = sel_nsga2(pop + children, p.population, p.nd)
-        new_front = _front_keys(pop, run)
-        unchanged = unchanged + 1 if new_front and new_front == front else 0
-        front = new_front
-        stats.rows.append(run.stats(gen, evaluations, pop, front, exact_arr, started))
-        log.debug("generation %d: %s", gen, stats.rows[-1])
-        if unchanged >= p.stop_generations:
-            converged = True
-            break
 
-    result_front = _final_front(pop, run, instance, objectives, polish)
-    return GAResult(result_front, stats, gen, run.total, converged,
-                    time.perf_counter() - started, seed)
+def _record(stats: Statistics, row: GenerationStats,
+            progress: Callable[[GenerationStats], None] | None) -> None:
+    """Append ``row`` to ``stats``, log it and pass it to ``progress``."""
+    stats.rows.append(row)
+    log.debug("generation %d: %s", row.generation, row)
+    if progress is not None:
+        progress(row)
 
 
 def _check_objectives(objectives: Sequence[str]) -> tuple[str, ...]:
@@ -300,7 +363,8 @@ def _front_keys(pop: list[Chromosome], run: _Run) -> frozenset[tuple[float, ...]
 
 
 def _final_front(pop: list[Chromosome], run: _Run, instance: Instance,
-                 objectives: tuple[str, ...], polish: Repair | None) -> Front:
+                 objectives: tuple[str, ...], polish: Repair | None,
+                 stats: dict[str, object]) -> Front:
     """The feasible non-dominated plans of ``pop`` (polished when asked), sorted."""
     points: list[tuple[float, ...]] = []
     plans: list[Plan] = []
@@ -323,4 +387,5 @@ def _final_front(pop: list[Chromosome], run: _Run, instance: Instance,
         keep = _nondominated(points) if points else []
         points, plans = [points[i] for i in keep], [plans[i] for i in keep]
     order = sorted(range(len(points)), key=points.__getitem__)
-    return Front(objectives, tuple(points[i] for i in order), tuple(plans[i] for i in order))
+    return Front(instance.name, objectives, METHOD, False, tuple(points[i] for i in order),
+                 tuple(plans[i] for i in order), FrozenMap(stats))

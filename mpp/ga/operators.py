@@ -5,8 +5,10 @@ points (a task's UAVs, profiles and sensors travel together, so multi-UAV sizes 
 validity survive), PMX on the order (part 2), and another 2-point crossover, with its own
 cut points, of parts 3 and 6. Mutation (`mut_chromosome`): a uniform mutation of the same
 task genes in parts 1, 4 and 5 (redrawn from the gene space), an insert mutation of the
-order, and a uniform mutation of parts 3 and 6. Operators modify their arguments in place
-and return them, as DEAP's do; none touches the global `random`.
+order, and a uniform mutation of parts 3 and 6. Not in the paper: `mut_swap_uavs`, which
+exchanges the roles of two UAVs (a move the one-gene mutations can only make through
+several worse intermediate plans). Operators modify their arguments in place and return
+them, as DEAP's do; none touches the global `random`.
 """
 
 from __future__ import annotations
@@ -152,4 +154,36 @@ def mut_chromosome(ind: Chromosome, space: GeneSpace, rng: random.Random,
     mut_uniform_tasks(ind, space, rng, indpb if indpb is not None else 1 / space.n_tasks)
     mut_insert_order(ind, rng)
     mut_uniform_uavs(ind, space, rng, indpb if indpb is not None else 1 / space.n_uavs)
+    return (ind,)
+
+
+def mut_swap_uavs(ind: Chromosome, space: GeneSpace, rng: random.Random) -> tuple[Chromosome]:
+    """Swap the roles of two random UAVs u and v: every task that one of them performs
+    (and the other does not, and can) goes to the other, with the same profile and sensor
+    where still valid (else random valid ones); their return profiles are swapped when
+    both have them. Tasks the other UAV cannot perform stay where they are."""
+    if space.n_uavs < 2:
+        return (ind,)
+    u, v = rng.sample(range(space.n_uavs), 2)
+    for t in range(space.n_tasks):
+        uavs = list(ind.uavs[t])
+        if (u in uavs) == (v in uavs):
+            continue
+        old, new = (u, v) if u in uavs else (v, u)
+        if new not in space.capable[t]:
+            continue
+        k = uavs.index(old)
+        profiles, sensors = list(ind.profiles[t]), list(ind.sensors[t])
+        uavs[k] = new
+        if profiles[k] not in space.profiles[new]:
+            profiles[k] = rng.choice(space.profiles[new])
+        if sensors[k] not in space.sensors[t][new]:
+            sensors[k] = rng.choice(space.sensors[t][new])
+        slots = sorted(range(len(uavs)), key=uavs.__getitem__)
+        ind.uavs[t] = tuple(uavs[i] for i in slots)
+        ind.profiles[t] = tuple(profiles[i] for i in slots)
+        ind.sensors[t] = tuple(sensors[i] for i in slots)
+    ru, rv = ind.returns[u], ind.returns[v]
+    if ru in space.profiles[v] and rv in space.profiles[u]:
+        ind.returns[u], ind.returns[v] = rv, ru
     return (ind,)

@@ -1,4 +1,5 @@
-"""What a GA run returns: the `Front` of plans, per-generation `Statistics`, `GAResult`."""
+"""What a GA run returns: `GAResult`, with the shared `mpp.front.Front` of its plans and
+per-generation `Statistics`."""
 
 from __future__ import annotations
 
@@ -8,33 +9,8 @@ import math
 import os
 from dataclasses import astuple, dataclass, field, fields
 from pathlib import Path
-from typing import Any
 
-from mpp.model import Instance, Plan
-
-
-@dataclass(frozen=True, slots=True)
-class Front:
-    """Non-dominated feasible plans, one objective vector each (in ``objectives`` order),
-    deduplicated by objective vector and sorted by it."""
-
-    objectives: tuple[str, ...]
-    points: tuple[tuple[float, ...], ...]
-    plans: tuple[Plan, ...]
-
-    def __len__(self) -> int:
-        return len(self.points)
-
-    def to_dict(self, instance: Instance, *, method: str = "moga-csp",
-                stats: dict[str, Any] | None = None) -> dict:
-        """The front as ``mpp-front/1`` JSON (``exact`` is False: a GA proves nothing)."""
-        from mpp.io import plan_to_dict
-
-        return {"format": "mpp-front/1", "instance": instance.name,
-                "objectives": list(self.objectives), "method": method, "exact": False,
-                "points": [list(p) for p in self.points],
-                "plans": [plan_to_dict(p, instance) for p in self.plans],
-                "stats": dict(stats or {})}
+from mpp.front import Front
 
 
 @dataclass(frozen=True, slots=True)
@@ -100,6 +76,9 @@ class GAResult:
     """The outcome of `mpp.ga.nsga2`."""
 
     front: Front
+    """The feasible non-dominated plans (method ``"moga-csp"``, ``exact`` False); its
+    ``stats`` hold ``generations``, ``evaluations``, ``seconds``, ``seed``, ``converged``
+    and ``interrupted``."""
     statistics: Statistics
     generations: int
     """Generations run after the initial population."""
@@ -109,6 +88,11 @@ class GAResult:
     """Whether the run stopped because the front stayed unchanged (not the cap)."""
     seconds: float
     seed: int
+    interrupted: bool = False
+    """Whether the run was cut short by KeyboardInterrupt (the front is then the
+    population's at that moment)."""
+    stopped_by_time: bool = False
+    """Whether the run stopped because ``time_limit`` passed."""
 
     @property
     def hv_gap(self) -> float:

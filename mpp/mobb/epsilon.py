@@ -22,6 +22,9 @@ from mpp.errors import MppError
 from mpp.front import Front
 from mpp.model import OBJECTIVES, Instance
 
+TIE_TOLERANCE = 1e-4
+"""Relative difference below which two front points count as tied (CP rounding)."""
+
 
 @dataclass
 class _Search:
@@ -140,7 +143,9 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     stats = {"subsolves": search.subsolves, "seconds": round(time.monotonic() - began, 3),
              "interrupted": interrupted,
              "resolution": {n: search.solver.mission.resolution(n) for n in objectives}}
-    return Front.from_plans(instance.name, objectives, "exact", search.proven, evaluated, stats)
+    # CP values carry rounding: points that tie up to it collapse to the best
+    return Front.from_plans(instance.name, objectives, "exact", search.proven, evaluated, stats,
+                            TIE_TOLERANCE)
 
 
 def _parallel(search: _Search, executor: Executor, parts: int) -> None:

@@ -20,6 +20,7 @@ MUTATIONS = {
     "mut_insert_order": lambda ch, sp, rng: op.mut_insert_order(ch, rng),
     "mut_uniform_uavs": lambda ch, sp, rng: op.mut_uniform_uavs(ch, sp, rng, 1.0),
     "mut_chromosome": lambda ch, sp, rng: op.mut_chromosome(ch, sp, rng, 0.5),
+    "mut_swap_uavs": lambda ch, sp, rng: op.mut_swap_uavs(ch, sp, rng),
 }
 
 
@@ -108,3 +109,23 @@ def test_two_point_uav_crossover_swaps_gcs_and_return_together() -> None:
     assert c.gcs == a.gcs[:1] + b.gcs[1:3] + a.gcs[3:]
     assert c.returns == a.returns[:1] + b.returns[1:3] + a.returns[3:]
     assert d.gcs == b.gcs[:1] + a.gcs[1:3] + b.gcs[3:]
+
+
+def test_swap_uavs_exchanges_the_roles_of_two_uavs() -> None:
+    """mut_swap_uavs moves every task of one UAV to the other (and back) when both can
+    perform it, leaving the other tasks alone."""
+    space = SPACES["tiny"]
+    rng = random.Random(5)
+    for _ in range(50):
+        ch = space.random(rng)
+        before = ch.copy()
+        scripted = Scripted(samples=[[0, 1]])
+        scripted.seed(1)
+        (out,) = op.mut_swap_uavs(ch, space, scripted)
+        assert space.problems(out) == []
+        for t in range(space.n_tasks):
+            old, new = set(before.uavs[t]), set(out.uavs[t])
+            if (0 in old) != (1 in old) and {0, 1} <= set(space.capable[t]):
+                assert new == old ^ {0, 1}
+            else:
+                assert new == old

@@ -1,0 +1,104 @@
+"""The CP-SAT model on the nine paper instances: every plan passes evaluate, values agree."""
+
+from pathlib import Path
+
+import pytest
+
+from mpp.cp.complete import Completer
+from mpp.cp.explain import infeasible_core
+from mpp.cp.solve import Solver, Status, optimize
+from mpp.errors import InfeasibleError
+from mpp.evaluate import evaluate
+from mpp.io import instance_from_dict, instance_to_dict, load_instance, load_plan
+from mpp.model import OBJECTIVES
+
+ROOT = Path(__file__).resolve().parents[2]
+IDS = ("1", "2", "3", "4a", "4b", "4c", "4d", "4e", "5")
+
+
+def instance(name):
+    return load_instance(ROOT / "instances" / f"{name}.json")
+
+
+@pytest.fixture(scope="module", params=IDS)
+def solved(request):
+    """Each instance with one solver reused for its six objectives."""
+    inst = instance(request.param)
+    return inst, Solver(inst)
+
+
+@pytest.mark.parametrize("objective", OBJECTIVES)
+def test_optimum_passes_evaluate_and_matches_cp_value(solved, objective):
+    """Optimal plans are feasible and CP-SAT's value equals evaluate's within resolution."""
+    inst, solver = solved
+    result = solver.solve([objective], time_limit=60)
+    assert result.status == Status.OPTIMAL
+    verdict = evaluate(inst, result.plan)
+    assert verdict.feasible, verdict.violations
+    mm = solver.mission
+    cp_value = result.cp_values[objective] * mm.unit[objective]
+    true_value = verdict.objectives[objective]
+    assert true_value <= cp_value + 1e-6  # conservative rounding: CP never under-reports
+    assert cp_value - true_value <= mm.resolution(objective) + 1e-9
+
+
+def test_optimum_is_no_worse_than_the_reference_plan():
+    """The proven optimum of each objective is at most the hand-made reference plan's
+    (up to the model's resolution)."""
+    for name in ("4e", "5"):
+        inst = instance(name)
+        reference = evaluate(inst, load_plan(ROOT / "instances/plans" / f"{name}.json", inst))
+        solver = Solver(inst)
+        for objective in OBJECTIVES:
+            result = solver.solve([objective], time_limit=60)
+            assert result.status == Status.OPTIMAL
+            slack = solver.mission.resolution(objective) + 1e-6
+            assert result.value <= reference.objectives[objective] + slack
+
+
+def test_lexicographic_and_bounds():
+    """A bound is respected, and the second objective is optimal among first-optimal plans."""
+    inst = instance("4d")
+    best_distance = optimize(inst, "distance_nm").value
+    lex = optimize(inst, ["distance_nm", "makespan_h"])
+    assert lex.value <= best_distance + 1e-3
+    # bounds are conservative: they hold in real numbers, so allow the model's resolution
+    limit = best_distance + Solver(inst).mission.resolution("distance_nm")
+    bounded = optimize(inst, "makespan_h", {"distance_nm": limit})
+    assert bounded.objectives["distance_nm"] <= limit
+    assert bounded.objectives["makespan_h"] <= lex.objectives["makespan_h"] + 1e-3
+    tight = optimize(inst, "makespan_h", {"distance_nm": best_distance - 1.0})
+    assert tight.status == Status.INFEASIBLE and tight.plan is None
+
+
+def test_completion_keeps_fixed_decisions():
+    """Completing the reference plan with its assignments and orders keeps them."""
+    inst = instance("5")
+    reference = load_plan(ROOT / "instances/plans/5.json", inst)
+    completed = Completer(inst, "fuel_kg").complete(reference)
+    assert evaluate(inst, completed).feasible
+    for uid, up in reference.uavs.items():
+        assert completed.uavs[uid].sequence == up.sequence
+    assert evaluate(inst, completed).objectives["fuel_kg"] <= evaluate(
+        inst, reference).objectives["fuel_kg"] + 1e-6
+
+
+def test_infeasible_task_is_named_by_the_precheck():
+    """A task no UAV has a sensor for is reported with its id and the reason."""
+    data = instance_to_dict(instance("4a"))
+    for uav in data["uavs"]:
+        uav["sensors"] = ["EOIR"]  # accepted by TP only
+    first = next(t["id"] for t in data["tasks"] if t["kind"] != "TP")
+    with pytest.raises(InfeasibleError, match=f"task {first} needs 1 .*no sensor for"):
+        optimize(instance_from_dict(data), "distance_nm")
+
+
+def test_infeasible_core_names_the_capacity():
+    """With GCS capacity 1 where two UAVs must fly, the core names that GCS's capacity."""
+    data = instance_to_dict(instance("3"))  # A1 needs both UAVs, one GCS
+    data["gcss"][0]["max_uavs"] = 1
+    inst = instance_from_dict(data)
+    core = infeasible_core(inst)
+    assert core and any("GCS G1" in group for group in core)
+    with pytest.raises(InfeasibleError, match="GCS G1"):
+        optimize(inst, "makespan_h")
