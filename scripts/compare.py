@@ -162,7 +162,7 @@ def markdown(rows: list[dict], params: GAParams, seeds: list[int], command: str,
     if skipped:
         out += [f"Skipped (no exact front yet): {', '.join(skipped)}.", ""]
     out += ["The paper's budget: population 1000 for up to 122 generations (about 122,000 "
-            "evaluations); `GAParams.fast()` caps a run at 200 + 60 * 180 = 11,000.", ""]
+            "evaluations); `GAParams.fast()` caps a run at 1000 + 60 * 180 = 11,800.", ""]
     return "\n".join(out)
 
 

@@ -84,14 +84,17 @@ class GAParams:
 
     @classmethod
     def fast(cls, **changes: object) -> GAParams:
-        """The preset tuned against the exact fronts of ``instances/`` (docs/ga_vs_exact.md):
-        population 200 (lambda 200, mu 20), every child mutated, the UAV-swap mutation on
-        a fifth of the children, at most 60 generations, stopping after 20 unchanged ones:
-        at most 200 + 60 * 180 = 11,000 evaluations, a tenth of the paper's budget
-        (population 1000 for up to 122 generations). ``changes`` override fields."""
-        preset: dict[str, object] = {"population": 200, "mu": 20, "lambda_": 200,
-                                     "generations": 60, "stop_generations": 20,
-                                     "mutpb": 1.0, "swap_pb": 0.2}
+        """The preset tuned against the exact fronts of ``instances/`` (docs/ga_vs_exact.md).
+
+        Population 200 (lambda 200, mu 20) after a random start of 1000; every child
+        mutated, and half of them also by the UAV-swap mutation (`mut_swap_uavs`); at most
+        60 generations, stopping after 30 with an unchanged front. A run costs at most
+        1000 + 60 * 180 = 11,800 evaluations, under a tenth of the paper's budget
+        (population 1000 for up to 122 generations). ``changes`` override fields.
+        """
+        preset: dict[str, object] = {"population": 200, "initial_population": 1000,
+                                     "mu": 20, "lambda_": 200, "generations": 60,
+                                     "stop_generations": 30, "mutpb": 1.0, "swap_pb": 0.5}
         return cls(**{**preset, **changes})
 
     def __post_init__(self) -> None:
