@@ -56,6 +56,10 @@ class Front:
     points: tuple[tuple[float, ...], ...]
     plans: tuple[Plan, ...]
     stats: Mapping[str, Any] = field(default_factory=FrozenMap)
+    """What the run did (sub-solves, generations, ...): deterministic for a given seed, so
+    that a front file is byte-identical from run to run."""
+    seconds: float = 0.0
+    """Wall-clock time of the run; reported, not written to the front file."""
 
     def __len__(self) -> int:
         return len(self.points)
@@ -64,11 +68,11 @@ class Front:
     def from_plans(cls, instance: str, objectives: Sequence[str], method: str, exact: bool,
                    evaluated: Sequence[tuple[Mapping[str, float], Plan]],
                    stats: Mapping[str, Any] | None = None,
-                   tolerance: float | None = None) -> Front:
+                   tolerance: float | None = None, seconds: float = 0.0) -> Front:
         """The front of ``(objectives, plan)`` pairs: dominated and repeated ones dropped
         (see `nondominated` for ``tolerance``)."""
         vectors = [tuple(float(obj[n]) for n in objectives) for obj, _ in evaluated]
         keep = nondominated(vectors, tolerance)
         return cls(instance, tuple(objectives), method, exact,
                    tuple(vectors[i] for i in keep), tuple(evaluated[i][1] for i in keep),
-                   FrozenMap(stats or {}))
+                   FrozenMap(stats or {}), seconds)

@@ -9,7 +9,7 @@ optional caps on each UAV's return time and flight time.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import replace
 
 from mpp.model import ALLEN_CONDITIONS, FrozenMap, Instance, Plan
@@ -80,6 +80,54 @@ def with_starts(instance: Instance, plan: Plan, starts: list[float]) -> Plan:
     return Plan(FrozenMap(tasks), plan.uavs)
 
 
+def _time_weights(instance: Instance, uid: str, objective: str) -> float:
+    """How much one hour of ``uid``'s flight time adds to ``objective`` (decisions fixed)."""
+    uav = instance.uav(uid)
+    return {"flight_time_h": 1.0, "cost": uav.cost_per_h, "distance_nm": uav.loiter.speed_kt,
+            "fuel_kg": uav.loiter.fuel_rate_kg_h}.get(objective, 0.0)
+
+
+def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
+               return_by: Mapping[str, float] | None = None,
+               max_flight_h: Mapping[str, float] | None = None) -> Plan | None:
+    """``plan`` with the start times minimising ``objectives`` (weighted lexicographically:
+    each later one by 1e-4 of the one before), an LP solved by GLOP; None if infeasible.
+
+    With the decisions fixed, every objective but makespan is a constant plus a weighted
+    sum of flight times, and makespan is the largest return time: all linear in starts.
+    """
+    from ortools.linear_solver import pywraplp
+
+    net = network(instance, plan, return_by=return_by, max_flight_h=max_flight_h)
+    lp = pywraplp.Solver.CreateSolver("GLOP")
+    horizon = max((t.window[1] for t in instance.tasks if t.fixed), default=0.0) + sum(
+        u.autonomy_h + 1 for u in instance.uavs) + sum(t.duration_h for t in instance.tasks)
+    x = [lp.NumVar(0.0, horizon, f"s{t}") for t in range(net.size)]
+    for i, j, c in net.edges:
+        lp.Add((x[j] if j != ORIGIN else 0.0) - (x[i] if i != ORIGIN else 0.0) >= c)
+    makespan = lp.NumVar(0.0, 2 * horizon, "makespan")
+    cost = 0.0
+    weight = 1.0
+    index = instance.task_index
+    for name in objectives:
+        for uid, up in plan.uavs.items():
+            if not up.sequence:
+                continue
+            hours = leg_hours(instance, plan, uid)
+            first, last = index[up.sequence[0]], index[up.sequence[-1]]
+            ret = x[last] + instance.tasks[last].duration_h + hours[-1]
+            if name == "makespan_h":
+                lp.Add(makespan >= ret)
+            cost += weight * _time_weights(instance, uid, name) * (ret - x[first])
+        if name == "makespan_h":
+            cost += weight * makespan
+        weight *= 1e-4
+    lp.Minimize(cost)
+    if lp.Solve() != pywraplp.Solver.OPTIMAL:
+        return None
+    return with_starts(instance, plan, [v.solution_value() for v in x])
+
+
 def retime(instance: Instance, plan: Plan, *,
            return_by: Mapping[str, float] | None = None,
            max_flight_h: Mapping[str, float] | None = None) -> Plan | None:
@@ -90,4 +138,4 @@ def retime(instance: Instance, plan: Plan, *,
     return with_starts(instance, plan, starts)
 
 
-__all__ = ["leg_hours", "network", "retime", "with_starts"]
+__all__ = ["best_times", "leg_hours", "network", "retime", "with_starts"]

@@ -45,7 +45,7 @@ def main() -> None:
             front = exact_front(instance, objectives, time_limit=args.time_limit)
             save_front(front_path(instance_id, objectives), front, instance)
             print(f"| {instance_id} | {', '.join(objectives)} | {len(front)} | "
-                  f"{front.stats['subsolves']} | {front.stats['seconds']:.2f} | "
+                  f"{front.stats['subsolves']} | {front.seconds:.2f} | "
                   f"{str(front.exact).lower()} |", flush=True)
             print(f"{instance_id} {objectives}: {len(front)} points", file=sys.stderr,
                   flush=True)

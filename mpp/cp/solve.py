@@ -15,7 +15,7 @@ from mpp.cp.model import DEPOT, MissionModel
 from mpp.errors import MppError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.model import OBJECTIVES, Assignment, FrozenMap, Instance, Plan, TaskPlan, UavPlan
-from mpp.schedule import retime
+from mpp.schedule import best_times, retime
 
 
 class Status(Enum):
@@ -106,7 +106,7 @@ class Solver:
             values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
             if k == 0:
                 bound_units = solver.best_objective_bound
-            solution = self._decode(solver)
+            solution = self._decode(solver, objective[: k + 1])
             if status != cp_model.OPTIMAL:
                 break
             model.add(mm.objective[name] <= values[name])
@@ -134,8 +134,9 @@ class Solver:
                       FrozenMap(values), seconds)
 
     # ------------------------------------------------------------------ decode
-    def _decode(self, solver: cp_model.CpSolver) -> Plan:
-        """The plan of a CP solution, re-timed exactly within its CP return/flight times."""
+    def _decode(self, solver: cp_model.CpSolver, objectives: Sequence[str] = ()) -> Plan:
+        """The plan of a CP solution, re-timed exactly within its CP return and flight
+        times: the times best for ``objectives`` (an LP), else the earliest ones."""
         mm, inst = self.mission, self.instance
         q = mm.time_unit_h
         succ: dict[tuple[int, int], tuple[int, str]] = {}
@@ -170,11 +171,16 @@ class Solver:
             grid[task.id] = TaskPlan(start, FrozenMap(assigned[t]))
         plan = Plan(FrozenMap(grid), FrozenMap(uav_plans))
         for slack in (0.0, 2 * q, 10 * q):
-            exact = retime(inst, plan,
-                           return_by={k: v + slack for k, v in return_by.items()},
-                           max_flight_h={k: v + slack for k, v in max_flight.items()})
-            if exact is not None:
-                return exact
+            caps = {"return_by": {k: v + slack for k, v in return_by.items()},
+                    "max_flight_h": {k: v + slack for k, v in max_flight.items()}}
+            exact = retime(inst, plan, **caps)
+            if exact is None:
+                continue
+            if objectives:
+                best = best_times(inst, exact, objectives, **caps)
+                if best is not None and evaluate(inst, best).feasible:
+                    return best
+            return exact
         return plan
 
     def _add_hint(self, model: cp_model.CpModel, plan: Plan) -> None:

@@ -241,12 +241,12 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
         gen = stats.rows[-1].generation if stats.rows else 0
         log.info("interrupted after generation %d", gen)
     seconds = time.perf_counter() - started
-    run_stats = {"generations": gen, "evaluations": run.total, "seconds": round(seconds, 3),
+    run_stats = {"generations": gen, "evaluations": run.total,
                  "seed": seed, "converged": converged, "interrupted": interrupted,
                  "population": p.population, "mu": p.mu, "lambda": p.lambda_,
                  "repair": repair is not None}
     result_front = _final_front(pop, run, instance, objectives,
-                                None if interrupted else polish, run_stats)
+                                None if interrupted else polish, run_stats, seconds)
     return GAResult(result_front, stats, gen, run.total, converged, seconds, seed,
                     interrupted, timed_out)
 
@@ -367,7 +367,7 @@ def _front_keys(pop: list[Chromosome], run: _Run) -> frozenset[tuple[float, ...]
 
 def _final_front(pop: list[Chromosome], run: _Run, instance: Instance,
                  objectives: tuple[str, ...], polish: Repair | None,
-                 stats: dict[str, object]) -> Front:
+                 stats: dict[str, object], seconds: float) -> Front:
     """The feasible non-dominated plans of ``pop`` (polished when asked), sorted."""
     points: list[tuple[float, ...]] = []
     plans: list[Plan] = []
@@ -391,4 +391,4 @@ def _final_front(pop: list[Chromosome], run: _Run, instance: Instance,
         points, plans = [points[i] for i in keep], [plans[i] for i in keep]
     order = sorted(range(len(points)), key=points.__getitem__)
     return Front(instance.name, objectives, METHOD, False, tuple(points[i] for i in order),
-                 tuple(plans[i] for i in order), FrozenMap(stats))
+                 tuple(plans[i] for i in order), FrozenMap(stats), seconds)

@@ -140,12 +140,12 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
 
         explain_infeasibility(instance, time_limit=time_limit)
     evaluated = [(r.objectives, r.plan) for r in search.found.values()]
-    stats = {"subsolves": search.subsolves, "seconds": round(time.monotonic() - began, 3),
+    stats = {"subsolves": search.subsolves,
              "interrupted": interrupted,
              "resolution": {n: search.solver.mission.resolution(n) for n in objectives}}
     # CP values carry rounding: points that tie up to it collapse to the best
     return Front.from_plans(instance.name, objectives, "exact", search.proven, evaluated, stats,
-                            TIE_TOLERANCE)
+                            TIE_TOLERANCE, time.monotonic() - began)
 
 
 def _parallel(search: _Search, executor: Executor, parts: int) -> None:

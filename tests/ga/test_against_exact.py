@@ -4,7 +4,6 @@ interruption."""
 from __future__ import annotations
 
 import json
-import re
 
 import pytest
 from ga_support import INSTANCES
@@ -52,7 +51,7 @@ def test_the_result_front_is_the_shared_front(tiny) -> None:
     assert front.objectives == OBJ
     assert front.stats["generations"] == result.generations
     assert front.stats["evaluations"] == result.evaluations
-    assert front.stats["seed"] == 2 and front.stats["seconds"] >= 0
+    assert front.stats["seed"] == 2 and front.seconds >= 0
 
 
 def _cli_front(tmp_path, name: str, *extra: str) -> str:
@@ -76,12 +75,9 @@ def test_cli_ga_front_file_loads_and_is_not_exact(tmp_path, capsys) -> None:
 
 
 def test_same_seed_gives_byte_identical_front_files(tmp_path) -> None:
-    """Two CLI runs with one seed write the same file, byte for byte, but for the
-    wall-clock ``seconds`` of the statistics."""
+    """Two CLI runs with one seed write the same file, byte for byte."""
     first, second = (_cli_front(tmp_path, name) for name in ("a.json", "b.json"))
-    assert len(re.findall(r'"seconds": [0-9.e+-]+', first)) == 1
-    strip = re.compile(r'"seconds": [0-9.e+-]+')
-    assert strip.sub('"seconds": 0', first) == strip.sub('"seconds": 0', second)
+    assert first == second
     assert json.loads(first)["points"]
 
 
