@@ -1,0 +1,76 @@
+"""Interrupted runs leave a valid front; outputs are never half-written or overwritten."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from mpp.cli import main
+from mpp.io import load_front, load_instance, write_json
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_sigint_during_ga_writes_an_inexact_front(tmp_path):
+    """Ctrl-C in the middle of `mpp front --method ga` still writes a loadable front."""
+    out = tmp_path / "front.json"
+    cmd = [sys.executable, "-m", "mpp.cli", "front", str(ROOT / "instances/5.json"),
+           "--method", "ga", "--preset", "paper", "--generations", "300", "--seed", "3",
+           "-o", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    for line in proc.stderr:  # wait until the GA has finished a generation
+        if "generation 2" in line or time.monotonic() > deadline:
+            break
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=120)
+    assert proc.returncode == 0
+    front = load_front(out, load_instance(ROOT / "instances/5.json"))
+    assert front.exact is False and len(front) > 0
+    assert front.stats["interrupted"] is True
+
+
+def test_same_arguments_give_byte_identical_exact_fronts(tmp_path):
+    """Two exact-front runs with the same arguments write identical files."""
+    texts = []
+    for name in ("a.json", "b.json"):
+        assert main(["front", str(ROOT / "instances/4c.json"), "-o", str(tmp_path / name)]) == 0
+        texts.append((tmp_path / name).read_text())
+    assert texts[0] == texts[1]
+
+
+def test_existing_output_is_kept_without_force(tmp_path, capsys):
+    """An existing output file is not overwritten unless --force is given (exit 2)."""
+    out = tmp_path / "front.json"
+    out.write_text("keep me")
+    assert main(["front", str(ROOT / "instances/1.json"), "-o", str(out)]) == 2
+    assert out.read_text() == "keep me"
+    assert "--force" in capsys.readouterr().err
+    assert main(["front", str(ROOT / "instances/1.json"), "-o", str(out), "--force"]) == 0
+    assert json.loads(out.read_text())["format"] == "mpp-front/1"
+
+
+def test_failed_write_leaves_no_file(tmp_path):
+    """A write that fails half-way leaves neither the target nor a temporary file."""
+    target = tmp_path / "out.json"
+    with pytest.raises(TypeError):
+        write_json(target, {"fine": 1, "bad": object()})
+    assert os.listdir(tmp_path) == []
+
+
+def test_failed_rename_leaves_no_temporary_file(tmp_path, monkeypatch):
+    """If the final rename fails (say, the disk is full), the temporary file is removed."""
+    target = tmp_path / "out.json"
+
+    def refuse(src, dst):
+        raise OSError("no space left on device")
+
+    monkeypatch.setattr(os, "replace", refuse)
+    with pytest.raises(OSError):
+        write_json(target, {"fine": 1})
+    assert os.listdir(tmp_path) == []
