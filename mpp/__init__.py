@@ -5,17 +5,24 @@ The public API, one import away::
     import mpp
     instance = mpp.load("instances/5.json")
     verdict = mpp.evaluate(instance, mpp.load_plan("instances/plans/5.json", instance))
+    front = mpp.solve(instance, ["distance_nm", "makespan_h"])
 """
 
+from mpp.cp import optimize
 from mpp.errors import InfeasibleError, InstanceError, MppError, PlanError
 from mpp.evaluate import Evaluation, Violation, evaluate
-from mpp.io import load_instance, load_plan, save_plan
+from mpp.front import Front
+from mpp.ga import nsga2
+from mpp.io import load_front, load_instance, load_plan, save_front, save_plan
+from mpp.mobb import exact_front
 from mpp.model import OBJECTIVES, Instance, Plan
+from mpp.solve import solve, write_solution
 
 load = load_instance
 
 __all__ = [
-    "OBJECTIVES", "Evaluation", "InfeasibleError", "Instance", "InstanceError", "MppError",
-    "Plan", "PlanError", "Violation", "evaluate", "load", "load_instance", "load_plan",
-    "save_plan",
+    "OBJECTIVES", "Evaluation", "Front", "InfeasibleError", "Instance", "InstanceError",
+    "MppError", "Plan", "PlanError", "Violation", "evaluate", "exact_front", "load",
+    "load_front", "load_instance", "load_plan", "nsga2", "optimize", "save_front",
+    "save_plan", "solve", "write_solution",
 ]

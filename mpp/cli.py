@@ -69,6 +69,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
     p.set_defaults(run=_front)
 
+    p = sub.add_parser("export", help="write a plan as GeoJSON or QGroundControl missions")
+    p.add_argument("instance")
+    p.add_argument("plan")
+    p.add_argument("--format", choices=("geojson", "qgc"), required=True,
+                   help="geojson: one FeatureCollection; qgc: one .plan file per flying UAV")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="geojson: the file (default <plan stem>.geojson); qgc: the directory "
+                        "of the <plan stem>-<uav>.plan files (default .)")
+    p.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    p.set_defaults(run=_export)
+
+    p = sub.add_parser("solve", help="the main job: a front, its plans, pictures and exports")
+    p.add_argument("instance")
+    p.add_argument("-o", "--output", metavar="DIR",
+                   help="output folder (default: out/<instance name>)")
+    p.add_argument("--objectives", default="distance_nm,makespan_h",
+                   help="comma-separated objectives (default: distance_nm,makespan_h)")
+    p.add_argument("--method", choices=("auto", "exact", "ga"), default="auto",
+                   help="auto: exact if proven within the time limit, else completed by the GA")
+    p.add_argument("--time-limit", type=float, default=60.0, metavar="S",
+                   help="seconds for the exact front, and again for the GA (default 60)")
+    p.add_argument("--seed", type=int, default=0, help="GA seed")
+    p.add_argument("--force", action="store_true", help="replace an existing output folder")
+    p.set_defaults(run=_solve)
+
     args = parser.parse_args(argv)
     try:
         return args.run(args)
@@ -222,6 +247,40 @@ def _ga(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespac
     return result.front
 
 
+def _solve(args: argparse.Namespace) -> int:
+    from mpp.errors import InfeasibleError
+    from mpp.solve import solve, write_solution
+
+    instance = load_instance(args.instance)
+    objectives = _objective_list(args.objectives)
+    target = Path(args.output or Path("out") / instance.name)
+    if target.exists() and not args.force:
+        raise MppError(f"{target}: exists already (use --force to replace it)")
+
+    def on_point(result) -> None:
+        values = ", ".join(f"{n}={result.objectives[n]:.3f}" for n in objectives)
+        print(f"  exact point: {values}", file=sys.stderr, flush=True)
+
+    def on_generation(row) -> None:
+        print(f"  GA generation {row.generation}: front {row.front_size}, "
+              f"{row.evaluations} evaluations", file=sys.stderr, flush=True)
+
+    print(f"solving {instance.name} ({args.method}, objectives {', '.join(objectives)})",
+          file=sys.stderr, flush=True)
+    try:
+        front = solve(instance, objectives, method=args.method, time_limit=args.time_limit,
+                      seed=args.seed, on_point=on_point, on_generation=on_generation)
+    except InfeasibleError as exc:
+        print(f"{instance.name}: infeasible: {exc}")
+        return EXIT_INFEASIBLE
+    print(format_front(front))
+    if not front.exact and args.method != "ga":
+        print("(not proven: the exact front did not finish within the time limit)")
+    files = write_solution(instance, front, target, force=args.force)
+    print(f"{len(files)} files written to {target}/ (front.json, plans/, pictures/, exports/)")
+    return EXIT_OK
+
+
 def format_front(front) -> str:
     """A table of a front: one row per point."""
     lines = [f"{front.instance}: {len(front)} point(s), method {front.method}, "
@@ -231,6 +290,40 @@ def format_front(front) -> str:
         used = " ".join(u for u, up in plan.uavs.items() if up.sequence)
         lines.append("  ".join(f"{v:14.4f}" for v in point) + f"  {used}")
     return "\n".join(lines)
+
+
+def _export(args: argparse.Namespace) -> int:
+    """``mpp export``: GeoJSON of any timed plan; QGC missions of a feasible plan only."""
+    from mpp.export import plan_to_geojson, plan_to_qgc
+    from mpp.io import write_json
+
+    instance = load_instance(args.instance)
+    plan = load_plan(args.plan, instance)
+    stem = Path(args.plan).stem
+    verdict = evaluate(instance, plan)
+    if args.format == "geojson":
+        outputs = {Path(args.output or f"{stem}.geojson"): plan_to_geojson(instance, plan)}
+    else:
+        if not verdict.feasible:
+            print(f"{args.plan}: infeasible plan, not exported as QGC missions "
+                  f"({len(verdict.violations)} violation(s); first: {verdict.violations[0]})")
+            return EXIT_INFEASIBLE
+        folder = Path(args.output or ".")
+        if folder.exists() and not folder.is_dir():
+            raise MppError(f"{folder}: not a directory (qgc writes one file per UAV)")
+        outputs = {folder / f"{stem}-{u}.plan": plan_to_qgc(instance, plan, u)
+                   for u in verdict.timelines}
+    if not args.force:
+        for path in outputs:
+            if path.exists():
+                raise MppError(f"{path}: exists already (use --force to overwrite)")
+    for path, data in outputs.items():
+        write_json(path, data, force=True)
+        print(path)
+    if not verdict.feasible:
+        print(f"mpp: note: the plan is infeasible ({len(verdict.violations)} violation(s))",
+              file=sys.stderr)
+    return EXIT_OK
 
 
 def evaluation_to_dict(verdict: Evaluation) -> dict:

@@ -74,3 +74,42 @@ def test_failed_rename_leaves_no_temporary_file(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         write_json(target, {"fine": 1})
     assert os.listdir(tmp_path) == []
+
+
+BROKEN = sorted((ROOT / "tests" / "data" / "broken").glob("*.json"))
+
+
+@pytest.mark.parametrize("path", BROKEN, ids=[p.stem for p in BROKEN])
+def test_cli_rejects_every_broken_file_in_one_line(path, capsys):
+    """Each broken instance gets exit code 2 and one line on stderr, never a traceback."""
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("mpp: error: ")
+    assert "Traceback" not in err
+
+
+def test_a_100_mb_file_is_rejected_cleanly(tmp_path, capsys):
+    """A 100 MB file that is not an instance is one clear error, not a crash."""
+    path = tmp_path / "huge.json"
+    with path.open("w") as out:
+        out.write('{"name": "huge", "uavs": [], "tasks": [], "gcss": [], "padding": "')
+        chunk = "x" * (1 << 20)
+        for _ in range(100):
+            out.write(chunk)
+        out.write('"}')
+    assert main(["validate", str(path)]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_cyclic_dependencies_are_infeasible_with_an_explanation(tmp_path, capsys):
+    """before(a, b) and before(b, a) load, and optimize explains why no plan exists."""
+    data = json.loads((ROOT / "instances/4d.json").read_text())
+    a, b = data["tasks"][0]["id"], data["tasks"][1]["id"]
+    data["dependencies"] = [{"type": "before", "a": a, "b": b},
+                            {"type": "before", "a": b, "b": a}]
+    path = tmp_path / "cyclic.json"
+    path.write_text(json.dumps(data))
+    assert main(["validate", str(path)]) == 0
+    assert main(["optimize", str(path), "--objective", "makespan_h"]) == 1
+    out = capsys.readouterr().out
+    assert f"before({a}, {b})" in out and f"before({b}, {a})" in out

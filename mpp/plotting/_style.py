@@ -1,0 +1,54 @@
+"""Shared look of the plots: colours (the paper's: tasks green, NFZs red, coverage
+orange, exact front red, approximation blue, hypervolume gap yellow), labels, axes."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+
+    from mpp.model import Instance
+
+OBJECTIVE_LABELS = {
+    "uavs": "UAVs flying",
+    "flight_time_h": "total flight time (h)",
+    "fuel_kg": "fuel (kg)",
+    "distance_nm": "distance (NM)",
+    "cost": "cost (currency units)",
+    "makespan_h": "makespan (h)",
+}
+TASK_COLOUR = "tab:green"
+NFZ_COLOUR = "tab:red"
+COVERAGE_COLOUR = "tab:orange"
+EXACT_COLOUR = "tab:red"
+APPROX_COLOUR = "tab:blue"
+GAP_COLOUR = "gold"
+LEG_COLOUR = "tab:blue"
+LOITER_COLOUR = "lightgrey"
+RETURN_COLOUR = "tab:purple"
+UAV_PALETTE = ("tab:blue", "tab:purple", "tab:brown", "tab:pink", "tab:cyan", "tab:olive",
+               "navy", "magenta", "teal", "black")
+"""Route colours, avoiding the red, green and orange of NFZs, tasks and coverage."""
+
+
+def objective_label(name: str) -> str:
+    """An axis label with units for an objective name."""
+    return OBJECTIVE_LABELS.get(name, name)
+
+
+def uav_colours(instance: Instance) -> dict[str, str]:
+    """One colour per UAV, by its position in the instance (the same on every plot)."""
+    return {u.id: UAV_PALETTE[i % len(UAV_PALETTE)] for i, u in enumerate(instance.uavs)}
+
+
+def new_axes(ax: Axes | None, figsize: tuple[float, float]) -> Axes:
+    """``ax``, or the axes of a new Agg figure (no display, no pyplot state)."""
+    if ax is not None:
+        return ax
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig.add_subplot()

@@ -1,0 +1,64 @@
+"""`plot_plan` (map and Gantt chart in one PNG) and `save_figure` (atomic writes)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from mpp.errors import MppError
+from mpp.export.route import timed_evaluation
+from mpp.model import Instance, Plan
+from mpp.plotting.gantt import plot_gantt
+from mpp.plotting.mission_map import plot_map
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: float = 150,
+                force: bool = True) -> Path:
+    """Write ``fig`` to ``path`` atomically (a temporary file renamed into place).
+
+    The format follows the suffix (``.png`` when there is none); an existing file is
+    refused unless ``force``.
+    """
+    path = Path(path)
+    if not force and path.exists():
+        raise MppError(f"{path}: exists already (use --force to overwrite)")
+    fmt = path.suffix.lstrip(".").lower() or "png"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".{fmt}", dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp, format=fmt, dpi=dpi)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def plot_plan(instance: Instance, plan: Plan, path: str | os.PathLike, *,
+              dpi: float = 150, force: bool = True) -> Path:
+    """Draw the map (`plot_map`) above the Gantt chart (`plot_gantt`) of ``plan`` and
+    write them to ``path`` as one image; the title gives the objectives."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    verdict = timed_evaluation(instance, plan)
+    rows = len(instance.uavs)
+    fig = Figure(figsize=(10, 9 + 0.45 * rows), layout="constrained")
+    FigureCanvasAgg(fig)
+    grid = fig.add_gridspec(2, 1, height_ratios=[7, 1.6 + 0.45 * rows])
+    plot_map(instance, plan, ax=fig.add_subplot(grid[0]))
+    plot_gantt(instance, plan, ax=fig.add_subplot(grid[1]))
+    o = verdict.objectives
+    status = "feasible" if verdict.feasible else f"INFEASIBLE ({len(verdict.violations)} "\
+        "violations)"
+    fig.suptitle(f"instance {instance.name}: {status}; {o['uavs']:g} UAVs, distance "
+                 f"{o['distance_nm']:.1f} NM, makespan {o['makespan_h']:.2f} h, fuel "
+                 f"{o['fuel_kg']:.1f} kg, flight time {o['flight_time_h']:.2f} h, "
+                 f"cost {o['cost']:.1f}", fontsize="medium")
+    return save_figure(fig, path, dpi=dpi, force=force)

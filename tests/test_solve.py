@@ -1,0 +1,60 @@
+"""`mpp solve`: the main job writes a complete output folder, or nothing."""
+
+from pathlib import Path
+
+import pytest
+
+import mpp.plotting
+from mpp.cli import main
+from mpp.io import load_front, load_instance
+from mpp.solve import solve, write_solution
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_solve_writes_front_plans_pictures_and_exports(tmp_path, capsys):
+    """The output folder holds the front, one plan per point, pictures and exports."""
+    out = tmp_path / "one"
+    assert main(["solve", str(ROOT / "instances/1.json"), "-o", str(out)]) == 0
+    instance = load_instance(ROOT / "instances/1.json")
+    front = load_front(out / "front.json", instance)
+    assert front.exact and len(front) >= 1
+    n = len(front)
+    assert len(list((out / "plans").glob("*.json"))) == n
+    assert len(list((out / "pictures").glob("plan-*.png"))) == n
+    assert (out / "pictures" / "front.png").stat().st_size > 0
+    assert len(list((out / "exports").glob("*.geojson"))) == n
+    flying = sum(1 for plan in front.plans for up in plan.uavs.values() if up.sequence)
+    assert len(list((out / "exports").glob("*.plan"))) == flying
+    assert "point(s)" in capsys.readouterr().out
+
+
+def test_existing_folder_is_kept_without_force(tmp_path):
+    """An existing output folder is not replaced without --force."""
+    out = tmp_path / "keep"
+    out.mkdir()
+    (out / "mine.txt").write_text("mine")
+    assert main(["solve", str(ROOT / "instances/1.json"), "-o", str(out)]) == 2
+    assert (out / "mine.txt").read_text() == "mine"
+
+
+def test_auto_falls_back_to_the_ga_when_the_exact_front_is_not_proven():
+    """With no time for a proof, auto returns the GA-completed, inexact front."""
+    instance = load_instance(ROOT / "instances/4d.json")
+    front = solve(instance, method="auto", time_limit=0.05, seed=1)
+    assert not front.exact and front.method in ("exact+moga-csp", "moga-csp")
+    assert len(front) >= 1
+
+
+def test_a_failure_while_writing_leaves_no_folder(tmp_path, monkeypatch):
+    """If a picture fails half-way, neither the folder nor its staging copy remains."""
+    instance = load_instance(ROOT / "instances/1.json")
+    front = solve(instance, method="exact")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(mpp.plotting, "plot_plan", broken)
+    with pytest.raises(RuntimeError):
+        write_solution(instance, front, tmp_path / "out")
+    assert list(tmp_path.iterdir()) == []
