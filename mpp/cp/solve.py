@@ -76,9 +76,12 @@ class Solver:
 
     def solve(self, objective: Sequence[str], bounds: Mapping[str, int] | None = None, *,
               time_limit: float | None = None, workers: int | None = None,
-              hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = ()
-              ) -> Result:
-        """Minimise ``objective`` lexicographically under CP-unit ``bounds``."""
+              hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = (),
+              tie: float = 0.0) -> Result:
+        """Minimise ``objective`` lexicographically under CP-unit ``bounds``; the later
+        stages keep the first objective within ``tie`` (relative) of its optimum, so that
+        rounding noise in it cannot cost the next one (repeat the first objective at the
+        end to take its best value among those)."""
         began = time.perf_counter()
         objective = tuple(objective)
         for name in objective + tuple(bounds or ()):
@@ -109,7 +112,8 @@ class Solver:
             solution = self._decode(solver, objective[: k + 1])
             if status != cp_model.OPTIMAL:
                 break
-            model.add(mm.objective[name] <= values[name])
+            slack = int(tie * abs(values[name])) if k == 0 else 0
+            model.add(mm.objective[name] <= values[name] + slack)
             model.clear_hints()
             self._add_hint(model, solution)
         return self._result(objective, status, values, bound_units, solution if values else None,

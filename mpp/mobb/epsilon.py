@@ -26,6 +26,12 @@ TIE_TOLERANCE = 1e-4
 """Relative difference below which two front points count as tied (CP rounding)."""
 
 
+LEXICOGRAPHIC_TIE = 1e-5
+"""Slack on earlier objectives in each lexicographic sub-solve: CP rounding differs by
+a few units (~1e-6 relative) between plans of equal true value; without the slack the
+loop walks through a chain of such near-ties, one sub-solve each."""
+
+
 @dataclass
 class _Search:
     """One epsilon-constraint search: its solver, deadline and what it has found."""
@@ -52,8 +58,10 @@ class _Search:
                 self.proven = False
                 return None
         order = self.objectives + tuple(n for n in OBJECTIVES if n not in self.objectives)
-        result = self.solver.solve(order[: len(self.objectives)], bounds,
-                                   time_limit=remaining, workers=self.workers, hint=hint)
+        stages = order[: len(self.objectives)] + order[:1]
+        result = self.solver.solve(stages, bounds,
+                                   time_limit=remaining, workers=self.workers, hint=hint,
+                                   tie=LEXICOGRAPHIC_TIE)
         self.subsolves += 1
         if result.status == Status.INFEASIBLE:
             return None
@@ -85,7 +93,7 @@ class _Search:
                 return out
             out += points
             hint = points[-1].plan
-            limit = max(p.cp_values[name] for p in points) - 1
+            limit = _below(max(p.cp_values[name] for p in points))
             if self.deadline is not None and time.monotonic() > self.deadline:
                 self.proven = False
                 return out
@@ -97,7 +105,14 @@ class _Search:
             r = self.solve({name: limit}, hint)
             if r is None or r.cp_values[name] < low:
                 return
-            hint, limit = r.plan, r.cp_values[name] - 1
+            hint, limit = r.plan, _below(r.cp_values[name])
+
+
+def _below(value: int) -> int:
+    """The next epsilon bound under a point's CP value. Points closer than the tie
+    tolerance would be merged into that point anyway (a point found first is at least as
+    good in every earlier objective), so the step skips them without losing any."""
+    return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
 
 def _range_job(instance: Instance, objectives: tuple[str, ...], low: int, high: int,
