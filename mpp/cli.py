@@ -129,6 +129,12 @@ def _evaluate(args: argparse.Namespace) -> int:
     return EXIT_OK if verdict.feasible else EXIT_INFEASIBLE
 
 
+def _refuse_existing(path: str | Path | None, force: bool) -> None:
+    """Stop before any work when the output exists and ``--force`` was not given."""
+    if path is not None and not force and Path(path).exists():
+        raise MppError(f"{path}: exists already (use --force to overwrite)")
+
+
 def _parse_bounds(items: list[str]) -> dict[str, float]:
     bounds = {}
     for item in items:
@@ -150,8 +156,7 @@ def _optimize(args: argparse.Namespace) -> int:
 
     instance = load_instance(args.instance)
     bounds = _parse_bounds(args.bound)
-    if args.output and not args.force and Path(args.output).exists():
-        raise MppError(f"{args.output}: exists already (use --force to overwrite)")
+    _refuse_existing(args.output, args.force)
     try:
         result = optimize(instance, args.objective, bounds, time_limit=args.time_limit,
                           workers=args.workers)
@@ -189,8 +194,7 @@ def _front(args: argparse.Namespace) -> int:
 
     instance = load_instance(args.instance)
     objectives = _objective_list(args.objectives)
-    if args.output and not args.force and Path(args.output).exists():
-        raise MppError(f"{args.output}: exists already (use --force to overwrite)")
+    _refuse_existing(args.output, args.force)
     try:
         if args.method == "exact":
             front = _exact(instance, objectives, args)
@@ -254,8 +258,7 @@ def _solve(args: argparse.Namespace) -> int:
     instance = load_instance(args.instance)
     objectives = _objective_list(args.objectives)
     target = Path(args.output or Path("out") / instance.name)
-    if target.exists() and not args.force:
-        raise MppError(f"{target}: exists already (use --force to replace it)")
+    _refuse_existing(target, args.force)
 
     def on_point(result) -> None:
         values = ", ".join(f"{n}={result.objectives[n]:.3f}" for n in objectives)

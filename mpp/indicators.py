@@ -103,3 +103,13 @@ def hypervolume_gap(approx: Points, exact: Points) -> float:
     hv_exact = hypervolume(normalise(ex, ex), ref)
     hv_approx = hypervolume(normalise(_as_points(approx, m), ex), ref)
     return (hv_exact - hv_approx) / hv_exact
+
+
+def ratings(averages: Points) -> np.ndarray:
+    """The paper's Rating of each row of ``averages`` (rows: runs, columns: objectives,
+    each the mean over a run's solutions): ``sum_v (v - min v) / (max v - min v)`` with
+    min and max taken over the rows; a column without range adds 0."""
+    table = np.asarray(averages, dtype=float)
+    low, high = table.min(axis=0), table.max(axis=0)
+    span = np.where(high > low, high - low, 1.0)
+    return ((table - low) / span).sum(axis=1)

@@ -75,3 +75,12 @@ def test_gap_in_3d_and_empty_approximations() -> None:
     assert hypervolume_gap([(1, 1, 1)], exact) == pytest.approx((hv - 0.1 ** 3) / hv)
     assert hypervolume_gap([], exact) == 1.0
     assert hypervolume_gap([(2, 0, 0)], exact) == 1.0
+
+
+def test_rating_is_the_papers_sum_of_normalised_means():
+    """Rating sums (v - min) / (max - min) per column; a column without range adds 0."""
+    from mpp.indicators import ratings
+
+    table = [[4, 10.0, 1.0], [3, 20.0, 1.0], [3, 15.0, 1.0]]
+    # column 1: (4-3)/1, 0, 0; column 2: 0, 1, 0.5; column 3: no range
+    assert list(ratings(table)) == [1.0, 1.0, 0.5]
