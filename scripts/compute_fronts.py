@@ -19,10 +19,8 @@ OBJECTIVE_SETS = (
     ("distance_nm", "makespan_h"),  # the paper's pair
     ("fuel_kg", "makespan_h"),
     ("cost", "uavs"),
+    ("distance_nm", "makespan_h", "fuel_kg"),
 )
-TRIPLE = ("distance_nm", "makespan_h", "fuel_kg")
-TRIPLE_IDS = ("1", "2", "3", "4a")
-"""The triple takes minutes on the larger instances (docs/benchmarks.md): these only."""
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -40,8 +38,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|")
     for instance_id in args.ids:
         instance = load_instance(ROOT / "instances" / f"{instance_id}.json")
-        sets = OBJECTIVE_SETS + ((TRIPLE,) if instance_id in TRIPLE_IDS else ())
-        for objectives in sets:
+        for objectives in OBJECTIVE_SETS:
             front = exact_front(instance, objectives, time_limit=args.time_limit)
             save_front(front_path(instance_id, objectives), front, instance)
             print(f"| {instance_id} | {', '.join(objectives)} | {len(front)} | "
