@@ -58,19 +58,25 @@ def network(instance: Instance, plan: Plan, *,
         if max_flight_h and uid in max_flight_h:
             net.at_most(last, seq[0], max_flight_h[uid] - tail - hours[0])
     for dep in instance.dependencies:
-        if dep.type not in ALLEN_CONDITIONS:
-            continue
         a, b = index[dep.a], index[dep.b]
-        point = {"start_a": (a, 0.0), "end_a": (a, instance.tasks[a].duration_h),
-                 "start_b": (b, 0.0), "end_b": (b, instance.tasks[b].duration_h)}
-        for lhs, op, rhs in ALLEN_CONDITIONS[dep.type]:
-            (tl, cl), (tr, cr) = point[lhs], point[rhs]
-            # x[tl] + cl (op) x[tr] + cr
-            if op == "<=":
-                net.at_least(tr, tl, cl - cr)
-            else:
-                net.equal(tr, tl, cl - cr)
+        for i, j, c in allen_differences(dep.type, a, b, instance.tasks[a].duration_h,
+                                         instance.tasks[b].duration_h):
+            net.at_least(j, i, c)
     return net
+
+
+def allen_differences(relation: str, a: int, b: int, tau_a: float, tau_b: float
+                      ) -> list[tuple[int, int, float]]:
+    """An Allen relation on the starts of tasks a and b as difference constraints
+    ``(i, j, c)``: ``x[j] - x[i] >= c`` (an equality gives two); [] for vehicle relations."""
+    point = {"start_a": (a, 0.0), "end_a": (a, tau_a), "start_b": (b, 0.0), "end_b": (b, tau_b)}
+    out = []
+    for lhs, op, rhs in ALLEN_CONDITIONS.get(relation, ()):
+        (tl, cl), (tr, cr) = point[lhs], point[rhs]  # x[tl] + cl (op) x[tr] + cr
+        out.append((tl, tr, cl - cr))
+        if op == "==":
+            out.append((tr, tl, cr - cl))
+    return out
 
 
 def with_starts(instance: Instance, plan: Plan, starts: list[float]) -> Plan:
@@ -138,4 +144,4 @@ def retime(instance: Instance, plan: Plan, *,
     return with_starts(instance, plan, starts)
 
 
-__all__ = ["best_times", "leg_hours", "network", "retime", "with_starts"]
+__all__ = ["allen_differences", "best_times", "leg_hours", "network", "retime", "with_starts"]

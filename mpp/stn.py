@@ -50,3 +50,19 @@ class Network:
         if dist[n] > tolerance:
             return None
         return [d - dist[n] for d in dist[:n]]
+
+    def latest(self, upper: list[float], tolerance: float = 1e-9) -> list[float]:
+        """The greatest solution with ``x <= upper`` (``inf`` for no bound), assuming one
+        exists (e.g. ``upper`` taken from `earliest` on some points)."""
+        n = self.size
+        late = [*upper, 0.0]  # index n is the origin, fixed at 0
+        edges = [(n if i == ORIGIN else i, n if j == ORIGIN else j, c) for i, j, c in self.edges]
+        for _ in range(n + 2):
+            changed = False
+            for i, j, c in edges:
+                if i != n and late[j] - c < late[i] - tolerance:
+                    late[i] = late[j] - c
+                    changed = True
+            if not changed:
+                break
+        return late[:n]

@@ -43,12 +43,14 @@ from dataclasses import dataclass
 
 from mpp.ga.encoding import Chromosome, GeneSpace
 from mpp.model import Assignment, FrozenMap, Plan, TaskPlan, UavPlan
+from mpp.schedule import allen_differences
+from mpp.stn import ORIGIN, Network
 
 _EPS = 1e-9
 """Slack under which a relaxation does not count as an improvement (float noise)."""
 
 Edge = tuple[int, int, float]
-"""A difference constraint ``(i, j, w)``: ``s_j >= s_i + w``."""
+"""A difference constraint ``(i, j, w)``: ``s_j >= s_i + w`` (i or j may be `ORIGIN`)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -89,13 +91,11 @@ class Decoder:
         self._task_ids = [t.id for t in inst.tasks]
         self._uav_ids = [u.id for u in inst.uavs]
         self._gcs_ids = [g.id for g in inst.gcss]
-        z = n
         static: list[Edge] = []
         for t, task in enumerate(inst.tasks):
-            static.append((z, t, 0.0))
             if task.window is not None:
-                static.append((z, t, task.window[0]))
-                static.append((t, z, -task.window[0]))
+                static.append((ORIGIN, t, task.window[0]))
+                static.append((t, ORIGIN, -task.window[0]))
         precede: set[tuple[int, int]] = set()
         fixed = [t for t, task in enumerate(inst.tasks) if task.window is not None]
         for a in fixed:
@@ -104,7 +104,7 @@ class Decoder:
                     precede.add((a, b))
         for dep in inst.dependencies:
             a, b = inst.task_index[dep.a], inst.task_index[dep.b]
-            static.extend(_allen_edges(dep.type, a, b, self._tau[a], self._tau[b]))
+            static.extend(allen_differences(dep.type, a, b, self._tau[a], self._tau[b]))
             if dep.type in ("before", "meets", "overlaps"):
                 precede.add((a, b))
         self._static = static
@@ -155,27 +155,27 @@ class Decoder:
     def schedule(self, ch: Chromosome,
                  sequences: tuple[tuple[int, ...], ...]) -> tuple[list[float], bool]:
         """Start times per task and whether the temporal network had a solution."""
-        n, z = self._n, self._n
-        edges = list(self._static)
+        n = self._n
+        net = Network(n, list(self._static))
         last: set[int] = set()
         for u, seq in enumerate(sequences):
             if not seq:
                 continue
             here = self._base[u]
-            prev = z
+            prev = ORIGIN
             for t in seq:
                 k = ch.uavs[t].index(u)
                 d = self._leg_h(u, here, t, ch.profiles[t][k])
-                edges.append((prev, t, d) if prev == z else (prev, t, self._tau[prev] + d))
+                net.at_least(t, prev, d if prev == ORIGIN else self._tau[prev] + d)
                 prev, here = t, self._exit[t]
             last.add(seq[-1])
-        early = _earliest(edges, n)
+        early = net.earliest()
         if early is None:
-            return _fallback(edges, n), False
+            return _fallback(net.edges, n), False
         if not self.right_shift:
-            return early[:n], True
+            return early, True
         upper = [early[t] if t in last else math.inf for t in range(n)]
-        late = _latest(edges, n, upper)
+        late = net.latest(upper)
         return [late[t] if math.isfinite(late[t]) else early[t] for t in range(n)], True
 
     # --------------------------------------------------------------------- decode
@@ -200,67 +200,12 @@ class Decoder:
         return Decoded(Plan(FrozenMap(tasks), FrozenMap(uavs)), ok, seqs)
 
 
-def _allen_edges(relation: str, a: int, b: int, ta: float, tb: float) -> list[Edge]:
-    """An Allen relation between tasks a and b as difference constraints on starts."""
-    if relation == "before":  # s_a + ta <= s_b
-        return [(a, b, ta)]
-    if relation == "meets":  # s_b = s_a + ta
-        return [(a, b, ta), (b, a, -ta)]
-    if relation == "overlaps":  # s_a <= s_b <= s_a + ta <= s_b + tb
-        return [(a, b, 0.0), (b, a, -ta), (a, b, ta - tb)]
-    if relation == "starts":  # s_a = s_b (ta <= tb is checked at load)
-        return [(a, b, 0.0), (b, a, 0.0)]
-    if relation == "during":  # s_b <= s_a, s_a + ta <= s_b + tb
-        return [(b, a, 0.0), (a, b, ta - tb)]
-    if relation == "finishes":  # s_b <= s_a, s_a + ta = s_b + tb
-        return [(b, a, tb - ta), (a, b, ta - tb)]
-    if relation == "equals":
-        return [(a, b, 0.0), (b, a, 0.0)]
-    return []  # vehicle relations constrain UAV sets, not times
-
-
-def _earliest(edges: list[Edge], n: int) -> list[float] | None:
-    """The least solution with ``s_z = 0`` (node n), or None if there is none."""
-    z = n
-    dist = [-math.inf] * (n + 1)
-    dist[z] = 0.0
-    for _ in range(n + 2):
-        changed = False
-        for i, j, w in edges:
-            di = dist[i]
-            if di != -math.inf and di + w > dist[j] + _EPS:
-                if j == z:
-                    return None  # a fixed task would have to start after its window start
-                dist[j] = di + w
-                changed = True
-        if not changed:
-            return dist
-    return None
-
-
-def _latest(edges: list[Edge], n: int, upper: list[float]) -> list[float]:
-    """The greatest solution with ``s_z = 0`` and ``s_t <= upper[t]``."""
-    z = n
-    late = [*upper, 0.0]
-    for _ in range(n + 2):
-        changed = False
-        for i, j, w in edges:
-            if i == z:
-                continue
-            cand = late[j] - w
-            if cand < late[i] - _EPS:
-                late[i] = cand
-                changed = True
-        if not changed:
-            break
-    return late
-
-
 def _fallback(edges: list[Edge], n: int) -> list[float]:
-    """Times for an unschedulable chromosome: n rounds of relaxation, then stop."""
-    dist = [-math.inf] * n + [0.0]
+    """Times for an unschedulable chromosome: n rounds of relaxation from 0, then stop."""
+    dist = [0.0] * (n + 1)  # index n is the origin
     for _ in range(n + 1):
         for i, j, w in edges:
-            if j != n and dist[i] != -math.inf and dist[i] + w > dist[j]:
+            i, j = (n if i == ORIGIN else i), (n if j == ORIGIN else j)
+            if j != n and dist[i] + w > dist[j]:
                 dist[j] = dist[i] + w
-    return [d if math.isfinite(d) else 0.0 for d in dist[:n]]
+    return dist[:n]
