@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import hashlib
 import math
 import statistics
 import sys
@@ -215,7 +216,8 @@ def beyond_notes(beyond: dict[tuple[str, bool], set], resolution: dict[str, dict
 def markdown(rows: list[dict], params: GAParams, seeds: list[int], command: str,
              skipped: list[str], beyond: dict[tuple[str, bool], set] | None = None,
              resolution: dict[str, dict] | None = None,
-             time_limit: float | None = DEFAULT_TIME_LIMIT) -> str:
+             time_limit: float | None = DEFAULT_TIME_LIMIT,
+             sources: list[str] | None = None) -> str:
     preset = ", ".join(f"{f.name}={getattr(params, f.name)}" for f in fields(GAParams)
                        if getattr(params, f.name) != getattr(GAParams(), f.name))
     out = [
@@ -230,6 +232,7 @@ def markdown(rows: list[dict], params: GAParams, seeds: list[int], command: str,
         "",
         f"Command: `{command}`",
         "",
+        *([f"Exact front files as read: {'; '.join(sources)}.", ""] if sources else []),
         "Columns: *gap* is the hypervolume gap of the final GA front to the exact front "
         "(MODEL.md; negative when the GA finds points the exact front, at its stated "
         "resolution, misses); *reached* counts runs with gap <= 1e-3; *gens* are the "
@@ -321,6 +324,7 @@ def main(argv: list[str] | None = None) -> int:
     time_limit = args.repair_time_limit or None
     beyond: dict[tuple[str, bool], set] = {}
     resolution: dict[str, dict] = {}
+    sources: list[str] = []
     deadline = time.monotonic() + args.wait
     rows: list[dict] = []
     skipped: list[str] = []
@@ -340,6 +344,10 @@ def main(argv: list[str] | None = None) -> int:
         exact = load_front(exact_path(iid), instance)
         note = " (exact run interrupted)" if exact.stats.get("interrupted") else ""
         resolution[iid] = dict(exact.stats.get("resolution") or {})
+        data = exact_path(iid).read_bytes()
+        stamp = time.strftime("%Y-%m-%d %H:%M:%S", time.gmtime(exact_path(iid).stat().st_mtime))
+        sources.append(f"{iid} (sha256 {hashlib.sha256(data).hexdigest()[:12]}, "
+                       f"modified {stamp} UTC)")
         for repair in settings:
             runs = []
             for seed in seeds:
@@ -361,7 +369,7 @@ def main(argv: list[str] | None = None) -> int:
     command = "python scripts/compare.py " + " ".join(argv if argv is not None
                                                       else sys.argv[1:])
     out.with_suffix(".md").write_text(markdown(rows, params, seeds, command.strip(), skipped,
-                                                  beyond, resolution, time_limit))
+                                                  beyond, resolution, time_limit, sources))
     with out.with_suffix(".csv").open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]) if rows else ["instance"],
                                 lineterminator="\n")
