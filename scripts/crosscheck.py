@@ -1,0 +1,185 @@
+"""Differential test: the exact solvers against the brute force on random tiny missions.
+
+For each of ``--n`` missions drawn by ``tests/random_missions.py`` (mission k from seed
+``f"{S}:{k}"``): the brute-force optimum of all six objectives against `mpp.optimize`
+(status OPTIMAL, plan passes `evaluate`, value within 1e-6 relative + 1e-9, bound not
+above the optimum), the brute-force fronts of two objective pairs against
+`mpp.exact_front` (1e-3 relative, as tests/mobb/test_exact_front.py), and infeasibility
+both ways. Every mismatching mission is written to ``--out``/<k>.json with both answers.
+
+    python scripts/crosscheck.py --n 200 --seed 1 [--minutes 35]
+    python scripts/crosscheck.py --minimise /tmp/crosscheck/17.json   # smallest repro
+
+``--minimise`` greedily deletes UAVs, tasks, GCSs, NFZs, dependencies and per-UAV
+overrides while the mission still shows a mismatch of the same kind (check, objective,
+reason), and writes the result next to the input as ``<k>.min.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import random
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+from random_missions import (  # noqa: E402
+    brute,
+    check_front,
+    check_optima,
+    decision_list,
+    small_mission,
+)
+
+from mpp.errors import InstanceError  # noqa: E402
+from mpp.io import instance_from_dict  # noqa: E402
+
+PAIRS = (("distance_nm", "makespan_h"), ("fuel_kg", "makespan_h"), ("cost", "uavs"))
+
+
+def pairs_for(k: int) -> list[tuple[str, str]]:
+    """The two objective pairs of mission k: distance/makespan and, alternately,
+    fuel/makespan or cost/uavs."""
+    return [PAIRS[0], PAIRS[1 + k % 2]]
+
+
+def check_mission(k: int, seed: str, limit: int, fronts: bool) -> dict:
+    rng = random.Random(f"{seed}:{k}")
+    data, instance, decision_sets = small_mission(rng, limit)
+    began = time.perf_counter()
+    reference = brute(instance, decision_sets)
+    brute_s = time.perf_counter() - began
+    problems = check_optima(instance, reference)
+    if fronts:
+        for pair in pairs_for(k):
+            problems += check_front(instance, reference, pair)
+    if reference.suspicious:
+        problems.append({"check": "brute", "why": "brute force disagrees with evaluate",
+                         "details": reference.suspicious[:10]})
+    return {"k": k, "mission": data, "decisions": len(decision_sets),
+            "feasible": bool(reference.vectors), "brute_s": brute_s,
+            "seconds": time.perf_counter() - began, "problems": problems,
+            "brute_optima": reference.optima}
+
+
+def _signature(problem: dict) -> tuple:
+    return (problem["check"], str(problem.get("objective", problem.get("objectives"))),
+            str(problem.get("why", "infeasible")))
+
+
+def problems_of(data: dict, checks: list[dict], limit: int) -> list[dict] | None:
+    """The mismatches of mission ``data`` on the checks named in ``checks`` (None if it
+    does not load or is too big)."""
+    try:
+        instance = instance_from_dict(data)
+    except InstanceError:
+        return None
+    found = decision_list(instance, limit)
+    if found is None:
+        return None
+    reference = brute(instance, found)
+    out = []
+    objectives = sorted({p["objective"] for p in checks if p["check"] == "optimum"})
+    if objectives:
+        out += check_optima(instance, reference, objectives)
+    for pair in {tuple(p["objectives"]) for p in checks if p["check"] == "front"}:
+        out += check_front(instance, reference, pair)
+    return out
+
+
+def _variants(data: dict):
+    """Smaller versions of ``data``: one element or override removed."""
+    tasks = [t["id"] for t in data["tasks"]]
+    for key in ("dependencies", "nfzs", "gcss", "uavs", "tasks"):
+        for i in range(len(data.get(key, []))):
+            new = copy.deepcopy(data)
+            gone = new[key].pop(i)
+            if key == "tasks":
+                new["dependencies"] = [d for d in new.get("dependencies", [])
+                                       if gone["id"] not in (d["a"], d["b"])]
+                if len(tasks) == 1:
+                    continue
+            yield new
+    for i, u in enumerate(data["uavs"]):
+        for field in ("autonomy_h", "range_nm"):
+            if field in u:
+                new = copy.deepcopy(data)
+                del new["uavs"][i][field]
+                yield new
+    for i, t in enumerate(data["tasks"]):
+        if t.get("uavs_required", 1) > 1:
+            new = copy.deepcopy(data)
+            del new["tasks"][i]["uavs_required"]
+            yield new
+
+
+def minimise(data: dict, problems: list[dict], limit: int) -> tuple[dict, list[dict]]:
+    """Greedily the smallest variant of ``data`` that still shows one of ``problems``."""
+    wanted = {_signature(p) for p in problems}
+    current = problems
+    improved = True
+    while improved:
+        improved = False
+        for new in _variants(data):
+            got = problems_of(new, current, limit)
+            if got and {_signature(p) for p in got} & wanted:
+                data, current, improved = new, got, True
+                wanted &= {_signature(p) for p in got}
+                break
+    return data, current
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=50)
+    ap.add_argument("--seed", default="1")
+    ap.add_argument("--start", type=int, default=0, help="first mission index")
+    ap.add_argument("--limit", type=int, default=5000, help="max decision sets per mission")
+    ap.add_argument("--minutes", type=float, default=None, help="stop after this long")
+    ap.add_argument("--no-fronts", action="store_true")
+    ap.add_argument("--out", default="/tmp/crosscheck")
+    ap.add_argument("--minimise", metavar="JSON", help="shrink a mismatch file's mission")
+    args = ap.parse_args(argv)
+    if args.minimise:
+        record = json.loads(Path(args.minimise).read_text())
+        small, problems = minimise(record["mission"], record["problems"], args.limit)
+        target = Path(args.minimise).with_suffix(".min.json")
+        target.write_text(json.dumps({**record, "mission": small, "problems": problems},
+                                     indent=1, default=str))
+        print(json.dumps(small))
+        for p in problems:
+            print({k: v for k, v in p.items() if not k.endswith("_plan")})
+        print(f"written to {target}")
+        return 0
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    began = time.monotonic()
+    checked = feasible = bad = 0
+    for k in range(args.start, args.start + args.n):
+        if args.minutes is not None and time.monotonic() - began > 60 * args.minutes:
+            print(f"time is up after {checked} missions")
+            break
+        res = check_mission(k, args.seed, args.limit, not args.no_fronts)
+        checked += 1
+        feasible += res["feasible"]
+        tag = "ok"
+        if res["problems"]:
+            bad += 1
+            tag = "MISMATCH " + "; ".join(
+                f"{p['check']} {p.get('objective', p.get('objectives', ''))}: "
+                f"{p.get('why', p.get('solver'))}" for p in res["problems"])
+            (out / f"{k}.json").write_text(json.dumps(
+                {"seed": args.seed, **res}, indent=1, default=str))
+        print(f"[{k}] decisions={res['decisions']} feasible={res['feasible']} "
+              f"brute={res['brute_s']:.1f}s total={res['seconds']:.1f}s {tag}", flush=True)
+    print(f"missions {checked}, feasible {feasible}, mismatches {bad} "
+          f"({time.monotonic() - began:.0f} s)")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
