@@ -15,14 +15,8 @@ def dominates(a: Sequence[float], b: Sequence[float]) -> bool:
         x < y for x, y in zip(a, b, strict=True))
 
 
-def nondominated(points: Sequence[Sequence[float]], tolerance: float | None = None
-                 ) -> list[int]:
-    """Indices of the non-dominated points, one per distinct vector, sorted by vector.
-
-    With a relative ``tolerance``, a point is also dropped when another is within the
-    tolerance of it everywhere and better by more than it somewhere: the two differ
-    only by rounding where they tie, so the better one stands for both.
-    """
+def nondominated(points: Sequence[Sequence[float]]) -> list[int]:
+    """Indices of the non-dominated points, one per distinct vector, sorted by vector."""
     order = sorted(range(len(points)), key=lambda i: tuple(points[i]))
     kept: list[int] = []
     for i in order:
@@ -31,15 +25,7 @@ def nondominated(points: Sequence[Sequence[float]], tolerance: float | None = No
             continue
         if not any(dominates(points[k], p) for k in kept):
             kept.append(i)
-    if tolerance is None:
-        return kept
-
-    def beats(a: Sequence[float], b: Sequence[float]) -> bool:
-        tol = [tolerance * max(1.0, abs(y)) for y in b]
-        return all(x <= y + t for x, y, t in zip(a, b, tol, strict=True)) and any(
-            x < y - t for x, y, t in zip(a, b, tol, strict=True))
-
-    return [i for i in kept if not any(beats(points[k], points[i]) for k in kept if k != i)]
+    return kept
 
 
 @dataclass(frozen=True)
@@ -68,11 +54,10 @@ class Front:
     def from_plans(cls, instance: str, objectives: Sequence[str], method: str, exact: bool,
                    evaluated: Sequence[tuple[Mapping[str, float], Plan]],
                    stats: Mapping[str, Any] | None = None,
-                   tolerance: float | None = None, seconds: float = 0.0) -> Front:
-        """The front of ``(objectives, plan)`` pairs: dominated and repeated ones dropped
-        (see `nondominated` for ``tolerance``)."""
+                   seconds: float = 0.0) -> Front:
+        """The front of ``(objectives, plan)`` pairs: dominated and repeated ones dropped."""
         vectors = [tuple(float(obj[n]) for n in objectives) for obj, _ in evaluated]
-        keep = nondominated(vectors, tolerance)
+        keep = nondominated(vectors)
         return cls(instance, tuple(objectives), method, exact,
                    tuple(vectors[i] for i in keep), tuple(evaluated[i][1] for i in keep),
                    FrozenMap(stats or {}), seconds)

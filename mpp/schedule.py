@@ -94,17 +94,20 @@ def _time_weights(instance: Instance, uid: str, objective: str) -> float:
 
 
 def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
-               return_by: Mapping[str, float] | None = None,
-               max_flight_h: Mapping[str, float] | None = None) -> Plan | None:
+               limits: Mapping[str, float] | None = None) -> Plan | None:
     """``plan`` with the start times minimising ``objectives`` (weighted lexicographically:
-    each later one by 1e-4 of the one before), an LP solved by GLOP; None if infeasible.
+    each later one by 1e-4 of the one before) while every objective in ``limits`` stays
+    at most its limit; an LP solved by GLOP; None if infeasible.
 
-    With the decisions fixed, every objective but makespan is a constant plus a weighted
-    sum of flight times, and makespan is the largest return time: all linear in starts.
+    ``plan`` must carry feasible start times: they fix the constant part of each
+    objective. With the decisions fixed, every objective but makespan is a constant plus
+    a weighted sum of flight times, and makespan is the largest return time: all linear.
     """
     from ortools.linear_solver import pywraplp
 
-    net = network(instance, plan, return_by=return_by, max_flight_h=max_flight_h)
+    from mpp.evaluate import evaluate
+
+    net = network(instance, plan)
     lp = pywraplp.Solver.CreateSolver("GLOP")
     horizon = max((t.window[1] for t in instance.tasks if t.fixed), default=0.0) + sum(
         u.autonomy_h + 1 for u in instance.uavs) + sum(t.duration_h for t in instance.tasks)
@@ -112,23 +115,33 @@ def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
     for i, j, c in net.edges:
         lp.Add((x[j] if j != ORIGIN else 0.0) - (x[i] if i != ORIGIN else 0.0) >= c)
     makespan = lp.NumVar(0.0, 2 * horizon, "makespan")
-    cost = 0.0
-    weight = 1.0
     index = instance.task_index
-    for name in objectives:
-        for uid, up in plan.uavs.items():
-            if not up.sequence:
-                continue
-            hours = leg_hours(instance, plan, uid)
-            first, last = index[up.sequence[0]], index[up.sequence[-1]]
-            ret = x[last] + instance.tasks[last].duration_h + hours[-1]
-            if name == "makespan_h":
-                lp.Add(makespan >= ret)
-            cost += weight * _time_weights(instance, uid, name) * (ret - x[first])
+    now = [plan.tasks[t.id].start_h for t in instance.tasks]
+    spans = []  # per flying UAV: (uid, first task, last task, time after the last start)
+    for uid, up in plan.uavs.items():
+        if up.sequence:
+            last = index[up.sequence[-1]]
+            tail = instance.tasks[last].duration_h + leg_hours(instance, plan, uid)[-1]
+            spans.append((uid, index[up.sequence[0]], last, tail))
+            lp.Add(makespan >= x[last] + tail)
+
+    def timed(name: str, starts):
+        """The part of ``name`` that the start times change (its constant left out)."""
         if name == "makespan_h":
-            cost += weight * makespan
+            return makespan if starts is x else max(
+                (starts[last] + tail for _, _, last, tail in spans), default=0.0)
+        return sum(_time_weights(instance, uid, name) * (starts[last] + tail - starts[first])
+                   for uid, first, last, tail in spans)
+
+    values = evaluate(instance, plan).objectives
+    for name, limit in (limits or {}).items():
+        constant = values[name] - timed(name, now)
+        lp.Add(timed(name, x) + constant <= limit + 1e-9 * max(1.0, abs(limit)))
+    weight, goal = 1.0, 0.0
+    for name in objectives:
+        goal += weight * timed(name, x)
         weight *= 1e-4
-    lp.Minimize(cost)
+    lp.Minimize(goal)
     if lp.Solve() != pywraplp.Solver.OPTIMAL:
         return None
     return with_starts(instance, plan, [v.solution_value() for v in x])

@@ -121,7 +121,7 @@ class Completer:
             self.timeouts += 1
         if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             self.found += 1
-            answer = self.solver._decode(self.cp)
+            answer = self.solver._decode(self.cp, (self.objective,))
         self.solve_seconds += time.perf_counter() - began
         return answer
 

@@ -27,7 +27,7 @@ from fractions import Fraction
 
 from ortools.sat.python import cp_model
 
-from mpp.cp.precheck import pair_obstacles
+from mpp.cp.precheck import pair_obstacles, reach
 from mpp.model import ALLEN_CONDITIONS, OBJECTIVES, Instance
 
 DEFAULT_TIME_UNIT_H = 1e-4
@@ -351,9 +351,8 @@ class MissionModel:
         self.makespan = m.new_int_var(0, 2 * self.horizon, "makespan")
         for u in range(len(uavs)):
             m.add(self.makespan >= self.return_time[u])
-        for t, task in enumerate(tasks):  # a valid bound: some UAV ends t and flies home
-            homes = [geo.length_nm[geo.exit_point[t], geo.base_point[u]]
-                     / max(p.speed_kt for p in uavs[u].profiles.values())
+        for t, task in enumerate(tasks):  # a valid bound: some UAV ends t, then gets home
+            homes = [reach(inst, u).hours[geo.exit_point[t], geo.base_point[u]]
                      for (tt, u) in self.x if tt == t]
             if homes:
                 end = self.offset[t] + task.duration_h + min(homes)

@@ -109,7 +109,7 @@ class Solver:
             values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
             if k == 0:
                 bound_units = solver.best_objective_bound
-            solution = self._decode(solver, objective[: k + 1])
+            solution = self._decode(solver, objective[: k + 1], tuple(bounds or ()))
             if status != cp_model.OPTIMAL:
                 break
             slack = int(tie * abs(values[name])) if k == 0 else 0
@@ -138,7 +138,8 @@ class Solver:
                       FrozenMap(values), seconds)
 
     # ------------------------------------------------------------------ decode
-    def _decode(self, solver: cp_model.CpSolver, objectives: Sequence[str] = ()) -> Plan:
+    def _decode(self, solver: cp_model.CpSolver, objectives: Sequence[str] = (),
+                bounded: Sequence[str] = ()) -> Plan:
         """The plan of a CP solution, re-timed exactly within its CP return and flight
         times: the times best for ``objectives`` (an LP), else the earliest ones."""
         mm, inst = self.mission, self.instance
@@ -175,13 +176,18 @@ class Solver:
             grid[task.id] = TaskPlan(start, FrozenMap(assigned[t]))
         plan = Plan(FrozenMap(grid), FrozenMap(uav_plans))
         for slack in (0.0, 2 * q, 10 * q):
-            caps = {"return_by": {k: v + slack for k, v in return_by.items()},
-                    "max_flight_h": {k: v + slack for k, v in max_flight.items()}}
-            exact = retime(inst, plan, **caps)
+            exact = retime(inst, plan,
+                           return_by={k: v + slack for k, v in return_by.items()},
+                           max_flight_h={k: v + slack for k, v in max_flight.items()})
             if exact is None:
                 continue
             if objectives:
-                best = best_times(inst, exact, objectives, **caps)
+                # the earliest times are feasible; keep what they give every objective the
+                # solve constrains (later stages, bounds) and time the plan best for the rest
+                held = (set(objectives[1:]) | set(bounded)) - {objectives[0]}
+                reached = evaluate(inst, exact).objectives
+                best = best_times(inst, exact, objectives,
+                                  limits={n: reached[n] for n in held if n != "uavs"})
                 if best is not None and evaluate(inst, best).feasible:
                     return best
             return exact

@@ -23,12 +23,12 @@ from mpp.front import Front
 from mpp.model import OBJECTIVES, Instance
 
 TIE_TOLERANCE = 1e-4
-"""Relative difference below which two front points count as tied (CP rounding)."""
+"""Relative step of the epsilon bound below a point (see `_below`)."""
 
 
-LEXICOGRAPHIC_TIE = 1e-5
+LEXICOGRAPHIC_TIE = 1e-4
 """Slack on earlier objectives in each lexicographic sub-solve: CP rounding differs by
-a few units (~1e-6 relative) between plans of equal true value; without the slack the
+up to ~2e-5 relative between plans of equal true value; without the slack the
 loop walks through a chain of such near-ties, one sub-solve each."""
 
 
@@ -109,9 +109,10 @@ class _Search:
 
 
 def _below(value: int) -> int:
-    """The next epsilon bound under a point's CP value. Points closer than the tie
-    tolerance would be merged into that point anyway (a point found first is at least as
-    good in every earlier objective), so the step skips them without losing any."""
+    """The next epsilon bound under a point's CP value. A point skipped by the step is
+    within 1e-4 relative of the point just found in this objective and no better in the
+    earlier ones (that point was optimal for them): it is represented within MODEL.md's
+    1e-3 tolerance, and the loop does not walk a near-continuum of such points."""
     return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
 
@@ -158,9 +159,8 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     stats = {"subsolves": search.subsolves,
              "interrupted": interrupted,
              "resolution": {n: search.solver.mission.resolution(n) for n in objectives}}
-    # CP values carry rounding: points that tie up to it collapse to the best
     return Front.from_plans(instance.name, objectives, "exact", search.proven, evaluated, stats,
-                            TIE_TOLERANCE, time.monotonic() - began)
+                            seconds=time.monotonic() - began)
 
 
 def _parallel(search: _Search, executor: Executor, parts: int) -> None:
