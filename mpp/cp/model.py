@@ -2,7 +2,7 @@
 
 Integers and rounding
 ---------------------
-Time is counted in units of ``time_unit_h`` (default 1e-4 h = 0.36 s). A task's start
+Time is counted in units of ``time_unit_h`` (default 1e-5 h = 0.036 s). A task's start
 is ``S[t] * q + offset[t]``: unfixed tasks have offset 0; a fixed task has
 ``S = floor(window_start / q)`` and the remainder as offset, so its real start is exact.
 Every inequality between real times is rounded to the safe side (``ceil`` of the
@@ -30,7 +30,7 @@ from ortools.sat.python import cp_model
 from mpp.cp.precheck import pair_obstacles, reach
 from mpp.model import ALLEN_CONDITIONS, OBJECTIVES, Instance
 
-DEFAULT_TIME_UNIT_H = 1e-4
+DEFAULT_TIME_UNIT_H = 1e-5
 _EPS = 1e-9
 DEPOT = 0
 
