@@ -8,11 +8,16 @@ from typing import Any
 
 from mpp.model import FrozenMap, Plan
 
+FLOAT_NOISE = 1e-9
+"""Relative differences below this are rounding in summed objectives, not trade-offs."""
+
 
 def dominates(a: Sequence[float], b: Sequence[float]) -> bool:
-    """Whether ``a`` is no worse than ``b`` everywhere and better somewhere (minimising)."""
-    return all(x <= y for x, y in zip(a, b, strict=True)) and any(
-        x < y for x, y in zip(a, b, strict=True))
+    """Whether ``a`` is no worse than ``b`` everywhere and better somewhere (minimising),
+    differences under `FLOAT_NOISE` relative counting as none."""
+    tol = [FLOAT_NOISE * max(1.0, abs(y)) for y in b]
+    return all(x <= y + t for x, y, t in zip(a, b, tol, strict=True)) and any(
+        x < y - t for x, y, t in zip(a, b, tol, strict=True))
 
 
 def nondominated(points: Sequence[Sequence[float]]) -> list[int]:
@@ -21,8 +26,11 @@ def nondominated(points: Sequence[Sequence[float]]) -> list[int]:
     kept: list[int] = []
     for i in order:
         p = tuple(points[i])
-        if kept and tuple(points[kept[-1]]) == p:
-            continue
+        if kept and not dominates(p, points[kept[-1]]) and not dominates(
+                points[kept[-1]], p) and all(
+                abs(x - y) <= FLOAT_NOISE * max(1.0, abs(y))
+                for x, y in zip(p, points[kept[-1]], strict=True)):
+            continue  # the same vector up to float noise
         if not any(dominates(points[k], p) for k in kept):
             kept.append(i)
     return kept

@@ -159,11 +159,12 @@ def test_reproducer(name):
     assert not problems, _show(problems)
 
 
-@pytest.mark.parametrize("name", ["181", "1564", "2323"])
+@pytest.mark.parametrize("name", ["181", "1564", "2323", "416"])
 def test_front_keeps_a_chain_of_near_tied_points(name):
     """Crosscheck missions (seed 7) whose fronts hold long chains of points 2e-4 h apart:
     a tie filter once collapsed 79 Pareto points into one; now each brute-force point is
-    matched and no exact point is beaten."""
+    matched and no exact point is beaten. In 416 two points differed by 1e-14 NM of
+    float noise, which once kept a dominated point."""
     data = json.loads((DATA / f"front_chain_{name}.json").read_text())
     instance = instance_from_dict(data)
     problems = check_front(instance, brute(instance), ("distance_nm", "makespan_h"),
