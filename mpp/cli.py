@@ -8,7 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from mpp.errors import MppError
+from mpp.errors import InfeasibleError, MppError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.io import load_instance, load_plan
 from mpp.model import OBJECTIVES, Instance
@@ -97,6 +97,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.run(args)
+    except InfeasibleError as exc:  # a well-formed mission without a plan: say why
+        print(f"infeasible: {exc}")
+        return EXIT_INFEASIBLE
     except MppError as exc:
         message = "\\n".join(str(exc).splitlines())  # ids may hold line breaks: one line
         print(f"mpp: error: {message}", file=sys.stderr)
@@ -151,18 +154,13 @@ def _parse_bounds(items: list[str]) -> dict[str, float]:
 
 def _optimize(args: argparse.Namespace) -> int:
     from mpp.cp.solve import Status, optimize
-    from mpp.errors import InfeasibleError
     from mpp.io import save_plan
 
     instance = load_instance(args.instance)
     bounds = _parse_bounds(args.bound)
     _refuse_existing(args.output, args.force)
-    try:
-        result = optimize(instance, args.objective, bounds, time_limit=args.time_limit,
-                          workers=args.workers)
-    except InfeasibleError as exc:
-        print(f"{instance.name}: infeasible: {exc}")
-        return EXIT_INFEASIBLE
+    result = optimize(instance, args.objective, bounds, time_limit=args.time_limit,
+                      workers=args.workers)
     if result.plan is None:
         print(f"{instance.name}: {result.status.value} ({result.seconds:.2f} s): no plan "
               + ("satisfies the bounds" if result.status == Status.INFEASIBLE
@@ -189,20 +187,15 @@ def _objective_list(text: str) -> tuple[str, ...]:
 
 
 def _front(args: argparse.Namespace) -> int:
-    from mpp.errors import InfeasibleError
     from mpp.io import save_front
 
     instance = load_instance(args.instance)
     objectives = _objective_list(args.objectives)
     _refuse_existing(args.output, args.force)
-    try:
-        if args.method == "exact":
-            front = _exact(instance, objectives, args)
-        else:
-            front = _ga(instance, objectives, args)
-    except InfeasibleError as exc:
-        print(f"{instance.name}: infeasible: {exc}")
-        return EXIT_INFEASIBLE
+    if args.method == "exact":
+        front = _exact(instance, objectives, args)
+    else:
+        front = _ga(instance, objectives, args)
     print(format_front(front))
     if args.output:
         save_front(args.output, front, instance, force=True)
@@ -252,7 +245,6 @@ def _ga(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespac
 
 
 def _solve(args: argparse.Namespace) -> int:
-    from mpp.errors import InfeasibleError
     from mpp.solve import solve, write_solution
 
     instance = load_instance(args.instance)
@@ -270,12 +262,8 @@ def _solve(args: argparse.Namespace) -> int:
 
     print(f"solving {instance.name} ({args.method}, objectives {', '.join(objectives)})",
           file=sys.stderr, flush=True)
-    try:
-        front = solve(instance, objectives, method=args.method, time_limit=args.time_limit,
-                      seed=args.seed, on_point=on_point, on_generation=on_generation)
-    except InfeasibleError as exc:
-        print(f"{instance.name}: infeasible: {exc}")
-        return EXIT_INFEASIBLE
+    front = solve(instance, objectives, method=args.method, time_limit=args.time_limit,
+                  seed=args.seed, on_point=on_point, on_generation=on_generation)
     print(format_front(front))
     if not front.exact and args.method != "ga":
         print("(not proven: the exact front did not finish within the time limit)")
