@@ -8,7 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from mpp.errors import InfeasibleError, MppError
+from mpp.errors import InfeasibleError, MppError, NoPlanError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.io import load_instance, load_plan
 from mpp.model import OBJECTIVES, Instance
@@ -86,11 +86,13 @@ def main(argv: Sequence[str] | None = None) -> int:
                    help="output folder (default: out/<instance name>)")
     p.add_argument("--objectives", default="distance_nm,makespan_h",
                    help="comma-separated objectives (default: distance_nm,makespan_h)")
-    p.add_argument("--method", choices=("auto", "exact", "ga"), default="auto",
-                   help="auto: exact if proven within the time limit, else completed by the GA")
+    p.add_argument("--method", choices=("auto", "exact", "hybrid", "ga"), default="auto",
+                   help="auto (default): the exact front up to 12 tasks if proven within "
+                        "half the time limit, else the hybrid heuristic (regret insertion "
+                        "and large-neighbourhood search) for the rest")
     p.add_argument("--time-limit", type=float, default=60.0, metavar="S",
-                   help="seconds for the exact front, and again for the GA (default 60)")
-    p.add_argument("--seed", type=int, default=0, help="GA seed")
+                   help="seconds in all (default 60)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the heuristic / GA")
     p.add_argument("--force", action="store_true", help="replace an existing output folder")
     p.set_defaults(run=_solve)
 
@@ -99,6 +101,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return args.run(args)
     except InfeasibleError as exc:  # a well-formed mission without a plan: say why
         print(f"infeasible: {exc}")
+        return EXIT_INFEASIBLE
+    except NoPlanError as exc:
+        print(f"no plan: {exc}")
         return EXIT_INFEASIBLE
     except MppError as exc:
         message = "\\n".join(str(exc).splitlines())  # ids may hold line breaks: one line
@@ -260,13 +265,17 @@ def _solve(args: argparse.Namespace) -> int:
         print(f"  GA generation {row.generation}: front {row.front_size}, "
               f"{row.evaluations} evaluations", file=sys.stderr, flush=True)
 
-    print(f"solving {instance.name} ({args.method}, objectives {', '.join(objectives)})",
-          file=sys.stderr, flush=True)
+    def on_progress(steps: int, size: int) -> None:
+        print(f"  search: {steps} steps, front {size}", file=sys.stderr, flush=True)
+
+    print(f"solving {instance.name} ({args.method}, objectives {', '.join(objectives)}, "
+          f"{args.time_limit:g} s)", file=sys.stderr, flush=True)
     front = solve(instance, objectives, method=args.method, time_limit=args.time_limit,
-                  seed=args.seed, on_point=on_point, on_generation=on_generation)
+                  seed=args.seed, on_point=on_point, on_generation=on_generation,
+                  on_progress=on_progress)
     print(format_front(front))
-    if not front.exact and args.method != "ga":
-        print("(not proven: the exact front did not finish within the time limit)")
+    if not front.exact:
+        print("(heuristic: not proven Pareto-optimal)")
     files = write_solution(instance, front, target, force=args.force)
     print(f"{len(files)} files written to {target}/ (front.json, plans/, pictures/, exports/)")
     return EXIT_OK

@@ -15,3 +15,7 @@ class PlanError(MppError):
 
 class InfeasibleError(MppError):
     """A well-formed mission has no feasible plan under the requested constraints."""
+
+
+class NoPlanError(MppError):
+    """No feasible plan was found within the budget (which proves nothing)."""

@@ -15,6 +15,9 @@ from dataclasses import replace
 from mpp.model import ALLEN_CONDITIONS, FrozenMap, Instance, Plan
 from mpp.stn import ORIGIN, Network
 
+TIE_BREAKS = ("makespan_h", "flight_time_h")
+"""What the timing LP minimises after the asked objectives, in this order."""
+
 
 def leg_hours(instance: Instance, plan: Plan, uid: str) -> list[float]:
     """Flight hours of each leg of ``uid``: to each task in sequence, then home."""
@@ -97,7 +100,9 @@ def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
                limits: Mapping[str, float] | None = None) -> Plan | None:
     """``plan`` with the start times minimising ``objectives`` (weighted lexicographically:
     each later one by 1e-4 of the one before) while every objective in ``limits`` stays
-    at most its limit; an LP solved by GLOP; None if infeasible.
+    at most its limit; an LP solved by GLOP; None if infeasible. Ties are then broken by
+    `TIE_BREAKS`, each minimised with the earlier stages held at their optimum, so that
+    no UAV departs or returns later than it must.
 
     ``plan`` must carry feasible start times: they fix the constant part of each
     objective. With the decisions fixed, every objective but makespan is a constant plus
@@ -109,6 +114,8 @@ def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
 
     net = network(instance, plan)
     lp = pywraplp.Solver.CreateSolver("GLOP")
+    lp.SetSolverSpecificParametersAsString(
+        "primal_feasibility_tolerance: 1e-12 dual_feasibility_tolerance: 1e-12")
     horizon = max((t.window[1] for t in instance.tasks if t.fixed), default=0.0) + sum(
         u.autonomy_h + 1 for u in instance.uavs) + sum(t.duration_h for t in instance.tasks)
     x = [lp.NumVar(0.0, horizon, f"s{t}") for t in range(net.size)]
@@ -141,10 +148,17 @@ def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
     for name in objectives:
         goal += weight * timed(name, x)
         weight *= 1e-4
-    lp.Minimize(goal)
-    if lp.Solve() != pywraplp.Solver.OPTIMAL:
-        return None
-    return with_starts(instance, plan, [v.solution_value() for v in x])
+    starts, held, best = None, None, 0.0
+    for stage in (goal, *(timed(n, x) for n in TIE_BREAKS if n not in objectives)):
+        if held is not None:
+            lp.Add(held <= best + 1e-9 * max(1.0, abs(best)))
+        held = stage
+        lp.Minimize(stage)
+        if lp.Solve() != pywraplp.Solver.OPTIMAL:
+            return None if starts is None else with_starts(instance, plan, starts)
+        best = lp.Objective().Value()
+        starts = [v.solution_value() for v in x]
+    return with_starts(instance, plan, starts)
 
 
 def retime(instance: Instance, plan: Plan, *,

@@ -1,7 +1,8 @@
 """The planner's main job: the best front a time budget allows, and its output folder.
 
-`solve` tries the exact front first; when it cannot be proven within the budget it
-seeds the GA with the points found and returns the merged, non-dominated front.
+`solve` picks by size: the exact front where it can be proven, otherwise the hybrid
+heuristic (regret insertion and large-neighbourhood search), seeded with the exact
+points found, for the rest of the budget.
 `write_solution` writes the front, one plan file per point, pictures and exports into a
 folder, atomically: everything goes to a temporary folder renamed into place.
 """
@@ -11,46 +12,79 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
+import time
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from pathlib import Path
 
-from mpp.errors import MppError
-from mpp.evaluate import evaluate
+from mpp.errors import MppError, NoPlanError
 from mpp.front import Front
 from mpp.io import plan_to_dict, save_front, write_json
-from mpp.model import Instance
+from mpp.model import FrozenMap, Instance
 
-METHODS = ("auto", "exact", "ga")
+METHODS = ("auto", "exact", "hybrid", "ga")
+EXACT_MAX_TASKS = 12
+"""``auto`` tries to prove the front up to this many tasks (docs/benchmarks.md: 12-task
+fronts prove in about 20 s, 18-task ones not in 300 s)."""
+EXACT_SHARE = 0.5
+"""Share of ``auto``'s budget the exact attempt may use before the heuristic takes over."""
 
 
 def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makespan_h"), *,
-          method: str = "auto", time_limit: float | None = 60.0, seed: int = 0,
-          on_point: Callable | None = None, on_generation: Callable | None = None) -> Front:
-    """The Pareto front of ``instance``: exact when it is proven within ``time_limit``
-    (``method="auto"`` or ``"exact"``), else completed by the GA (``"auto"`` or ``"ga"``)."""
+          method: str = "auto", time_limit: float = 60.0, seed: int = 0,
+          on_point: Callable | None = None, on_generation: Callable | None = None,
+          on_progress: Callable[[int, int], None] | None = None) -> Front:
+    """The Pareto front of ``instance`` within ``time_limit`` seconds in all.
+
+    ``exact``: the epsilon-constraint front (`mpp.mobb`), ``exact: false`` if unproven.
+    ``hybrid``: regret insertion and large-neighbourhood search (`mpp.heuristic`).
+    ``ga``: the MOGA-CSP seeded with the regret-insertion plans.
+    ``auto``: up to `EXACT_MAX_TASKS` tasks the exact front, if it is proven within
+    `EXACT_SHARE` of the budget; otherwise (and beyond that size) the hybrid for the
+    rest of the budget, seeded with the exact points found.
+
+    Raises `NoPlanError` when no feasible plan was found, `InfeasibleError` when the
+    mission is proven to have none.
+    """
     from mpp.ga import GAParams, nsga2
+    from mpp.heuristic import construct, lns_front
     from mpp.mobb import exact_front
 
     if method not in METHODS:
         raise MppError(f"unknown method {method!r} (known: {', '.join(METHODS)})")
+    if not time_limit or time_limit <= 0:
+        raise MppError(f"the time limit must be positive seconds, not {time_limit!r}")
     objectives = tuple(objectives)
-    seeds: tuple = ()
+    started = time.monotonic()
     exact = None
-    if method in ("auto", "exact"):
-        exact = exact_front(instance, objectives, time_limit=time_limit, on_point=on_point)
+    if method == "exact" or (method == "auto" and len(instance.tasks) <= EXACT_MAX_TASKS):
+        share = 1.0 if method == "exact" else EXACT_SHARE
+        exact = exact_front(instance, objectives, time_limit=share * time_limit,
+                            on_point=on_point)
         if method == "exact" or exact.exact:
-            return exact
-        seeds = exact.plans
-    result = nsga2(instance, objectives, seed=seed, params=GAParams.fast(), initial=seeds,
-                   time_limit=time_limit, progress=on_generation)
-    if exact is None:
-        return result.front
-    evaluated = [(evaluate(instance, p).objectives, p) for p in (*exact.plans, *result.front.plans)]
-    stats = {"exact_points": len(exact), "exact_subsolves": exact.stats["subsolves"],
-             "ga_generations": result.generations, "ga_evaluations": result.evaluations,
-             "seed": seed}
-    return Front.from_plans(instance.name, objectives, "exact+moga-csp", False, evaluated,
-                            stats, seconds=exact.seconds + result.seconds)
+            return _found(exact, time_limit)
+    rest = max(0.0, time_limit - (time.monotonic() - started))
+    if method == "ga":
+        seeds = [p for p in (construct(instance, o) for o in objectives) if p is not None]
+        front = nsga2(instance, objectives, seed=seed, params=GAParams.fast(),
+                      initial=seeds, time_limit=rest, progress=on_generation).front
+    else:
+        front, _ = lns_front(instance, objectives, time_limit=rest, seed=seed,
+                             initial=exact.plans if exact else (), progress=on_progress)
+    if exact is not None:
+        front = replace(front, method=f"exact+{front.method}", stats=FrozenMap({
+            **front.stats, "exact_points": len(exact),
+            "exact_subsolves": exact.stats["subsolves"]}))
+    return _found(replace(front, seconds=time.monotonic() - started), time_limit)
+
+
+def _found(front: Front, time_limit: float) -> Front:
+    """``front``, or `NoPlanError` if it is empty."""
+    if not len(front):
+        raise NoPlanError(f"no feasible plan found within {time_limit:g} s "
+                          "(this does not prove the mission infeasible: try a longer "
+                          "--time-limit)")
+    return front
 
 
 def write_solution(instance: Instance, front: Front, directory: str | os.PathLike, *,

@@ -38,11 +38,11 @@ def test_existing_folder_is_kept_without_force(tmp_path):
     assert (out / "mine.txt").read_text() == "mine"
 
 
-def test_auto_falls_back_to_the_ga_when_the_exact_front_is_not_proven():
-    """With no time for a proof, auto returns the GA-completed, inexact front."""
+def test_auto_falls_back_to_the_heuristic_when_the_exact_front_is_not_proven():
+    """With no time for a proof, auto returns the heuristic-completed, inexact front."""
     instance = load_instance(ROOT / "instances/4d.json")
     front = solve(instance, method="auto", time_limit=0.05, seed=1)
-    assert not front.exact and front.method in ("exact+moga-csp", "moga-csp")
+    assert not front.exact and front.method == "exact+lns"
     assert len(front) >= 1
 
 
