@@ -101,8 +101,8 @@ def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
     """``plan`` with the start times minimising ``objectives`` (weighted lexicographically:
     each later one by 1e-4 of the one before) while every objective in ``limits`` stays
     at most its limit; an LP solved by GLOP; None if infeasible. Ties are then broken by
-    `TIE_BREAKS`, each minimised with the earlier stages held at their optimum, so that
-    no UAV departs or returns later than it must.
+    `TIE_BREAKS` and last by the sum of the return times, each minimised with the
+    earlier stages held at their optimum, so that no UAV returns later than it must.
 
     ``plan`` must carry feasible start times: they fix the constant part of each
     objective. With the decisions fixed, every objective but makespan is a constant plus
@@ -149,7 +149,9 @@ def best_times(instance: Instance, plan: Plan, objectives: Sequence[str], *,
         goal += weight * timed(name, x)
         weight *= 1e-4
     starts, held, best = None, None, 0.0
-    for stage in (goal, *(timed(n, x) for n in TIE_BREAKS if n not in objectives)):
+    returns = sum(x[last] + tail for _, _, last, tail in spans)
+    ties = [timed(n, x) for n in TIE_BREAKS if n not in objectives]
+    for stage in (goal, *ties, returns):
         if held is not None:
             lp.Add(held <= best + 1e-9 * max(1.0, abs(best)))
         held = stage

@@ -176,15 +176,17 @@ class Inserter:
         costs = sorted(o.cost for o in opts.values())
         if len(costs) == 1:
             return (math.inf, -costs[0])
-        regret = sum(c - costs[0] for c in costs[1:self.regret])
-        if self.noise:
-            regret *= 1.0 + self.noise * self.rng.random()
+        regret = self._noisy(sum(c - costs[0] for c in costs[1:self.regret]))
         return (regret, -costs[0])
 
+    def _noisy(self, value: float) -> float:
+        return value * (1.0 + self.noise * self.rng.random()) if self.noise else value
+
     def _place(self, routes: Routes, t: int, cache: dict[int, dict[int, Option]]) -> bool:
-        """Insert t at its cheapest option that verifies; refresh stale options once."""
+        """Insert t at its cheapest option that verifies (costs scaled by a random factor
+        up to ``1 + noise``); refresh stale options once."""
         for attempt in range(2):
-            opts = sorted(cache[t].values(), key=lambda o: (o.cost, o.u, o.pos))
+            opts = sorted(cache[t].values(), key=lambda o: (self._noisy(o.cost), o.u, o.pos))
             for opt in opts[: self.tries]:
                 if verify_insert(routes, t, opt):
                     return True

@@ -146,7 +146,7 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
             _ruin(candidate, rng)
             ok = candidate.retime()
             if ok:
-                run.inserter.noise = rng.choice((0.0, 0.1, 0.5))
+                run.inserter.noise = rng.choice((0.0, 0.2, 1.0))
                 run.inserter.run(candidate)
         if ok:
             value = _scalar(judged(candidate), run.weights, scales) + _penalty(candidate)
