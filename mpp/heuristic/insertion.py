@@ -48,8 +48,9 @@ class Option:
 
 
 def allowed_uavs(routes: Routes, t: int) -> list[int]:
-    """UAVs that may join task t now: capable, not on it yet, and true to its
-    ``same_uav`` / ``diff_uav`` partners already assigned."""
+    """UAVs that may join task t now: capable, not on it yet, true to its ``same_uav``
+    / ``diff_uav`` partners already assigned, and able to fly its unassigned single-UAV
+    ``same_uav`` partners too."""
     tb = routes.tables
     crew = routes.crew
     out = [u for u in tb.capable[t] if u not in crew[t]]
@@ -58,6 +59,8 @@ def allowed_uavs(routes: Routes, t: int) -> list[int]:
     for p in tb.same_uav[t]:
         if crew[p]:
             out = [u for u in out if u in crew[p]]
+        elif tb.required[p] == 1:
+            out = [u for u in out if u in tb.capable[p]]
     return out
 
 
@@ -142,6 +145,7 @@ class Inserter:
 
     def run(self, routes: Routes) -> list[int]:
         """Insert every unassigned task it can; returns the tasks left out."""
+        required = routes.tables.required
         pending = routes.unassigned()
         cache = {t: self.options(routes, t, allowed_uavs(routes, t)) for t in pending}
         failed: list[int] = []
@@ -152,13 +156,10 @@ class Inserter:
                 failed.append(t)
                 continue
             changed = routes.crew[t][-1]
-            pending.remove(t)
-            del cache[t]
-            if len(routes.crew[t]) < routes.tables.required[t]:
-                cache[t] = self.options(routes, t, allowed_uavs(routes, t))
-                pending.append(t)
+            pending = [s for s in pending if len(routes.crew[s]) < required[s]]
             for s in pending:
-                if s == t:
+                if routes.crew[s] and changed in routes.crew[s]:  # joined just now
+                    cache[s] = self.options(routes, s, allowed_uavs(routes, s))
                     continue
                 allowed = allowed_uavs(routes, s)
                 opts = {u: o for u, o in cache[s].items() if u in allowed and u != changed}
@@ -184,15 +185,38 @@ class Inserter:
 
     def _place(self, routes: Routes, t: int, cache: dict[int, dict[int, Option]]) -> bool:
         """Insert t at its cheapest option that verifies (costs scaled by a random factor
-        up to ``1 + noise``); refresh stale options once."""
+        up to ``1 + noise``): the first ``tries`` options, then, refreshed, all of them."""
+        tried: set[Option] = set()
         for attempt in range(2):
             opts = sorted(cache[t].values(), key=lambda o: (self._noisy(o.cost), o.u, o.pos))
-            for opt in opts[: self.tries]:
-                if verify_insert(routes, t, opt):
-                    return True
+            for opt in opts[: self.tries] if attempt == 0 else opts:
+                if opt not in tried and verify_insert(routes, t, opt):
+                    if self._partners_follow(routes, t, opt.u):
+                        return True
+                    routes.withdraw(t, opt.u)
+                    routes.retime()
+                tried.add(opt)
             if attempt == 0:
                 cache[t] = self.options(routes, t, allowed_uavs(routes, t))
         return False
+
+
+    def _partners_follow(self, routes: Routes, t: int, u: int) -> bool:
+        """Insert t's unplaced single-UAV ``same_uav`` partners into u too (a task bound
+        to a full route could never be placed later); False, with them undone, if one
+        does not fit."""
+        placed: list[int] = []
+        for p in routes.tables.same_uav[t]:
+            if routes.crew[p] or routes.tables.required[p] != 1:
+                continue
+            opt = best_option(routes, p, u, self.weights, self.default)
+            if opt is None or not verify_insert(routes, p, opt):
+                for q in placed:
+                    routes.withdraw(q, u)
+                routes.retime()
+                return False
+            placed.append(p)
+        return True
 
 
 def verify_insert(routes: Routes, t: int, opt: Option) -> bool:
@@ -203,8 +227,6 @@ def verify_insert(routes: Routes, t: int, opt: Option) -> bool:
     if routes.retime() and all(routes.within_limits(u) for u, s in enumerate(routes.seq)
                                if s) and routes.gcs_choice() is not None:
         return True
-    routes.seq[opt.u].pop(opt.pos)
-    del routes.leg_profile[t, opt.u]
-    routes.crew[t].remove(opt.u)
+    routes.withdraw(t, opt.u)
     routes.earliest, routes.latest, routes.start = saved
     return False

@@ -60,12 +60,16 @@ class Routes:
         self.leg_profile[t, u] = profile
         self.crew[t].append(u)
 
+    def withdraw(self, t: int, u: int) -> None:
+        """Take task t out of UAV u's route (timing not updated)."""
+        self.seq[u].remove(t)
+        del self.leg_profile[t, u]
+        self.crew[t].remove(u)
+
     def remove(self, t: int) -> None:
         """Take task t out of every route that holds it (timing not updated)."""
-        for u in self.crew[t]:
-            self.seq[u].remove(t)
-            del self.leg_profile[t, u]
-        self.crew[t] = []
+        for u in list(self.crew[t]):
+            self.withdraw(t, u)
 
     def unassigned(self) -> list[int]:
         """Tasks with fewer UAVs than they require."""

@@ -24,6 +24,8 @@ from mpp.model import OBJECTIVES, Instance, Plan
 
 PROFILE_MOVES = 0.2
 """Share of steps that change one flight profile instead of ruining and recreating."""
+FASTEST = 99
+"""A profile index past every UAV's last: clamped, it means each UAV's fastest."""
 DISTANCE_SHARE = 0.05
 """Weight of distance in every run's insertion cost, so routes stay sensible even when a
 run minimises makespan or the number of UAVs alone."""
@@ -168,12 +170,17 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
 
 def construct(instance: Instance, objective: str = "distance_nm") -> Plan | None:
     """One regret-insertion plan minimising ``objective``, or None if some task could
-    not be placed; about a second at 100 tasks."""
+    not be placed (flying the objective's preferred profile first, then the other
+    extreme); under a second at 100 tasks."""
     tables = Tables.build(instance)
     inserter = _inserter({objective: 1.0}, {o: 1.0 for o in OBJECTIVES}, tables.scale_nm(),
                          tables, random.Random(0))
-    routes = _construct(tables, inserter)
-    return None if routes is None or routes.unassigned() else routes.plan()
+    for profile in dict.fromkeys((inserter.default, FASTEST - inserter.default)):
+        inserter.default = profile
+        routes = _construct(tables, inserter)
+        if routes is not None and not routes.unassigned():
+            return routes.plan()
+    return None
 
 
 def _inserter(weights: dict[str, float], scales: dict[str, float], scale_nm: float,
@@ -183,8 +190,8 @@ def _inserter(weights: dict[str, float], scales: dict[str, float], scale_nm: flo
     coef = {o: w / scales[o] for o, w in weights.items()}
     coef["distance_nm"] = coef.get("distance_nm", 0.0) + DISTANCE_SHARE / (
         scales["distance_nm"] if scales["distance_nm"] != 1.0 else scale_nm * tables.tasks)
-    fastest = 99 if weights.get("makespan_h", 0.0) > 0.5 else 0
-    return Inserter(Weights(**coef), fastest, rng=rng)
+    profile = FASTEST if weights.get("makespan_h", 0.0) > 0.5 else 0
+    return Inserter(Weights(**coef), profile, rng=rng)
 
 
 def _construct(tables: Tables, inserter: Inserter) -> Routes | None:
@@ -259,5 +266,6 @@ def _ruin(routes: Routes, rng: random.Random) -> None:
         if len(victims) < q:
             victims += rng.sample(range(n), q - len(victims))
     for t in dict.fromkeys(victims):
-        if routes.crew[t]:
-            routes.remove(t)
+        for s in (t, *tb.same_uav[t]):  # partners go back in together
+            if routes.crew[s]:
+                routes.remove(s)

@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mpp.cp.precheck import pair_obstacles
 from mpp.model import Instance
 from mpp.schedule import allen_differences
 
@@ -28,7 +27,8 @@ class Tables:
     required: list[int]
     fixed_start: list[float | None]
     capable: list[tuple[int, ...]]
-    """``capable[t]``: UAVs that may perform task t (sensor, reach and limits permitting)."""
+    """``capable[t]``: UAVs with a sensor for task t whose direct round trip to it is
+    within range and autonomy (a heuristic's filter: escorts could shorten a route)."""
     sensor: dict[tuple[int, int], str]
     """The sensor UAV u uses on task t: the slowest accepted one (least task distance)."""
     task_nm: dict[tuple[int, int], float]
@@ -56,11 +56,17 @@ class Tables:
         n = len(instance.tasks)
         capable: list[tuple[int, ...]] = []
         sensor, task_nm = {}, {}
+        length = geo.length_nm
         for t, task in enumerate(instance.tasks):
             ok = []
             for u, uav in enumerate(instance.uavs):
                 sensors = instance.capable_sensors(task, uav)
-                if not sensors or pair_obstacles(instance, task, uav):
+                if not sensors:
+                    continue
+                base, entry, exit_ = geo.base_point[u], geo.entry_point[t], geo.exit_point[t]
+                there_and_back = length[base, entry] + length[exit_, base]
+                if not (there_and_back <= uav.range_nm and task.duration_h + there_and_back
+                        / max(p.speed_kt for p in uav.profiles.values()) <= uav.autonomy_h):
                     continue
                 best = min(sensors, key=lambda s, uav=uav: instance.task_speed_kt(uav, s))
                 sensor[t, u] = best
@@ -90,9 +96,8 @@ class Tables:
             else:
                 static += allen_differences(dep.type, a, b, instance.tasks[a].duration_h,
                                             instance.tasks[b].duration_h)
-        length = [[float(x) for x in row] for row in geo.length_nm]
         return cls(
-            instance=instance, length=length,
+            instance=instance, length=[[float(x) for x in row] for row in length],
             entry=[int(p) for p in geo.entry_point], exit=[int(p) for p in geo.exit_point],
             base=[int(p) for p in geo.base_point],
             tau=[t.duration_h for t in instance.tasks],
