@@ -13,6 +13,7 @@ from mpp.errors import InfeasibleError, InstanceError, MppError, PlanError
 from mpp.evaluate import Evaluation, Violation, evaluate
 from mpp.front import Front
 from mpp.ga import nsga2
+from mpp.generate import generate
 from mpp.io import load_front, load_instance, load_plan, save_front, save_plan
 from mpp.mobb import exact_front
 from mpp.model import OBJECTIVES, Instance, Plan
@@ -22,7 +23,7 @@ load = load_instance
 
 __all__ = [
     "OBJECTIVES", "Evaluation", "Front", "InfeasibleError", "Instance", "InstanceError",
-    "MppError", "Plan", "PlanError", "Violation", "evaluate", "exact_front", "load",
+    "MppError", "Plan", "PlanError", "Violation", "evaluate", "exact_front", "generate", "load",
     "load_front", "load_instance", "load_plan", "nsga2", "optimize", "save_front",
     "save_plan", "solve", "write_solution",
 ]

@@ -96,6 +96,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="replace an existing output folder")
     p.set_defaults(run=_solve)
 
+    p = sub.add_parser("generate", help="a random mission, feasible by construction")
+    p.add_argument("--tasks", type=int, required=True, metavar="N")
+    p.add_argument("--uavs", type=int, required=True, metavar="M")
+    p.add_argument("--gcss", type=int, default=3, metavar="G", help="default 3")
+    p.add_argument("--nfzs", type=int, default=4, metavar="K", help="default 4")
+    p.add_argument("--fixed-share", type=float, default=0.3, metavar="F",
+                   help="share of tasks with fixed windows (default 0.3)")
+    p.add_argument("--dependencies", type=int, default=None, metavar="D",
+                   help="number of dependencies (default N // 5)")
+    p.add_argument("--seed", type=int, required=True, metavar="S")
+    p.add_argument("-o", "--output", required=True, metavar="INSTANCE.json")
+    p.add_argument("--plan", metavar="REFERENCE.json", help="write the reference plan here")
+    p.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    p.set_defaults(run=_generate)
+
     args = parser.parse_args(argv)
     try:
         return args.run(args)
@@ -278,6 +293,24 @@ def _solve(args: argparse.Namespace) -> int:
         print("(heuristic: not proven Pareto-optimal)")
     files = write_solution(instance, front, target, force=args.force)
     print(f"{len(files)} files written to {target}/ (front.json, plans/, pictures/, exports/)")
+    return EXIT_OK
+
+
+def _generate(args: argparse.Namespace) -> int:
+    from mpp.generate import generate
+    from mpp.io import write_json
+
+    for path in (args.output, args.plan):
+        _refuse_existing(path, args.force)
+    mission = generate(args.tasks, args.uavs, args.gcss, args.nfzs,
+                       fixed_share=args.fixed_share, dependencies=args.dependencies,
+                       seed=args.seed)
+    write_json(args.output, mission.instance_data, force=True)
+    print(f"{args.output}: {mission.instance.name}")
+    if args.plan:
+        write_json(args.plan, mission.plan_data, force=True)
+        print(f"{args.plan}: reference plan")
+    print(format_evaluation(mission.instance, mission.evaluation))
     return EXIT_OK
 
 

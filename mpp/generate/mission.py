@@ -1,0 +1,297 @@
+"""`generate`: a random mission that is feasible by construction, with its reference plan.
+
+The order is the point: draw the theatre, the fleet and the routes (which UAV does which
+tasks in which order, with which GCS, sensors and profiles); put NFZs across the routes;
+time the routes around the NFZs; only then fix windows, dependencies, GCS capacity and
+coverage, fuel and autonomy from the timed reference. The reference plan must pass
+`mpp.evaluate`; a generated plan that does not is a bug and raises `GeneratorBug`.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from mpp.errors import MppError
+from mpp.evaluate import Evaluation, evaluate
+from mpp.generate import constraints, nfzs, routes, timing
+from mpp.generate.paths import leg_paths
+from mpp.generate.routes import PREFIX, TYPES, DraftTask, DraftUav
+from mpp.generate.theatre import Theatre, draw_sites, draw_theatre, near_site
+from mpp.io import INSTANCE_FORMAT, PLAN_FORMAT, instance_from_dict, plan_from_dict, plan_to_dict
+from mpp.model import Instance, Plan, Point
+
+ATTEMPTS = 30
+"""Drafts tried (from the same random stream) before giving up on the arguments."""
+LIMIT_SHARE = 0.97
+"""Share of range, autonomy and max fuel the timed reference route may use."""
+
+
+class GeneratorBug(RuntimeError):
+    """The generated reference plan fails `evaluate`: a bug in the generator, not bad input."""
+
+
+@dataclass(frozen=True, eq=False)
+class Mission:
+    """A generated instance (its geometry already built) and its feasible reference plan."""
+
+    instance: Instance
+    plan: Plan
+    evaluation: Evaluation
+    instance_data: dict
+    """The ``mpp-instance/1`` JSON object."""
+
+    @property
+    def plan_data(self) -> dict:
+        """The ``mpp-plan/1`` JSON object, with its objectives."""
+        return plan_to_dict(self.plan, self.instance)
+
+
+def generate(tasks: int, uavs: int, gcss: int = 3, nfzs: int = 4, *, fixed_share: float = 0.3,
+             dependencies: int | None = None, seed: int = 0) -> Mission:
+    """A mission of ``tasks`` tasks, ``uavs`` UAVs, ``gcss`` GCSs and ``nfzs`` NFZs.
+
+    ``fixed_share`` of the tasks get fixed windows; ``dependencies`` (default ``tasks //
+    5``) relations are drawn. The same arguments give the same mission. Raises
+    `MppError` for bad arguments and `GeneratorBug` if the reference plan is infeasible.
+    """
+    if dependencies is None:
+        dependencies = tasks // 5
+    _check_arguments(tasks, uavs, gcss, nfzs, fixed_share, dependencies)
+    rng = random.Random(seed)
+    for _ in range(ATTEMPTS):
+        data = _draft(tasks, uavs, gcss, nfzs, fixed_share, dependencies, seed, rng)
+        if data is not None:
+            return _verified(*data)
+    raise MppError(f"no mission with {tasks} tasks for {uavs} UAVs found in {ATTEMPTS} "
+                   "drafts (give more UAVs)")
+
+
+def _check_arguments(tasks: int, uavs: int, gcss: int, nfzs: int, fixed_share: float,
+                     dependencies: int) -> None:
+    for name, value, low in (("tasks", tasks, 1), ("uavs", uavs, 1), ("gcss", gcss, 1),
+                             ("nfzs", nfzs, 0), ("dependencies", dependencies, 0)):
+        if not isinstance(value, int) or value < low:
+            raise MppError(f"--{name}: must be an integer >= {low}, not {value!r}")
+    if not 0.0 <= fixed_share <= 1.0:
+        raise MppError(f"--fixed-share: must be in [0, 1], not {fixed_share!r}")
+    if dependencies > tasks * (tasks - 1) // 2:
+        raise MppError(f"--dependencies: {tasks} tasks have only "
+                       f"{tasks * (tasks - 1) // 2} pairs, not {dependencies}")
+
+
+def _draft(n_tasks: int, n_uavs: int, n_gcss: int, n_nfzs: int, fixed_share: float,
+           n_deps: int, seed: int, rng: random.Random) -> tuple | None:
+    """One draft of the whole mission; None if it misses a target (the caller redraws)."""
+    theatre = draw_theatre(rng)
+    sites = draw_sites(theatre, rng, n_gcss, 0.35 * theatre.radius_nm)
+    fleet = _fleet(theatre, sites, n_uavs, n_tasks, rng)
+    flying = [u for u, x in enumerate(fleet) if x.flying]
+    counts = routes.allocate(n_tasks, [fleet[u].type for u in flying], rng)
+    kinds = routes.draw_kinds([fleet[u].type for u in flying], counts, rng)
+    drafts: list[DraftTask] = []
+    for u, ks in zip(flying, kinds, strict=True):
+        routes.draw_route(theatre, fleet[u], u, ks, drafts, rng)
+    wanted = max(1, round(0.08 * n_tasks)) if n_tasks >= 4 else 0
+    if wanted and routes.share_maps(fleet, drafts, wanted, rng) == 0 and _could_share(fleet):
+        return None
+
+    legs = _legs(theatre, fleet, drafts)
+    keep_clear = [shapely.Point(x.base_lonlat) for x in fleet]
+    keep_clear += [shapely.Point(p) for p in theatre.lonlat(np.array(sites))]
+    keep_clear += [_shape(t) for t in drafts]
+    zones = nfzs.place_nfzs(theatre, rng, n_nfzs, legs, keep_clear)
+
+    paths = _paths(fleet, drafts, zones)
+    if any(math.isinf(length) for ps in paths.values() for length, _ in ps):
+        return None
+    lengths = {u: [length for length, _ in ps] for u, ps in paths.items()}
+    draws = timing.draw(fleet, len(drafts), min(0.5, 0.6 * n_deps / n_tasks), rng)
+    tight: set[int] = set()
+    for _ in range(3):
+        starts = timing.start_times(fleet, drafts, lengths, draws, tight)
+        figures = {u: timing.totals(fleet[u], u, drafts, lengths[u], starts, draws.profiles)
+                   for u in flying}
+        over = {u for u in flying if not timing.within(fleet[u], figures[u], LIMIT_SHARE)}
+        if not over:
+            break
+        tight |= over
+    else:
+        return None
+    vertices = {u: [v for _, v in ps] for u, ps in paths.items()}
+    instance, uav_ids, task_ids = _instance_data(
+        theatre, sites, fleet, drafts, zones, starts, figures, vertices, draws, fixed_share,
+        n_deps, seed, rng)
+    return instance, _plan_data(fleet, drafts, starts, draws, uav_ids, task_ids)
+
+
+def _could_share(fleet: list[DraftUav]) -> bool:
+    return sum(bool(x.route) and bool(routes.capable(x.type, "MAP")) for x in fleet) >= 2
+
+
+def _fleet(theatre: Theatre, sites: list[np.ndarray], n_uavs: int, n_tasks: int,
+           rng: random.Random) -> list[DraftUav]:
+    """UAVs with types, bases (GCS sites or airfields near them) and reference GCSs.
+
+    Most of the fleet is marked flying, one of each type first, so that every kind of
+    task and a two-UAV MAP are possible.
+    """
+    types = routes.fleet_types(n_uavs, rng)
+    bases: list[list[np.ndarray]] = [[s] for s in sites]
+    for _ in range(max(0, math.ceil(n_uavs / 3) - len(sites))):
+        g = rng.randrange(len(sites))
+        bases[g].append(near_site(theatre, rng, sites[g], 20.0, 70.0))
+    fleet = []
+    for t in types:
+        g = rng.randrange(len(sites))
+        base = rng.choice(bases[g])
+        base_ll = tuple(float(v) for v in theatre.lonlat(base)[0])
+        fleet.append(DraftUav(t, base, base_ll, g))
+    n_flying = min(n_uavs, n_tasks, max(math.ceil(n_tasks / 4), round(0.85 * n_uavs)))
+    order = list(range(n_uavs))
+    rng.shuffle(order)
+    firsts = [next(u for u in order if types[u] == t) for t in TYPES if t in types]
+    rest = [u for u in order if u not in firsts]
+    for u in (firsts + rest)[:n_flying]:
+        fleet[u].flying = True
+    return fleet
+
+
+def _shape(task: DraftTask) -> shapely.Geometry:
+    if task.geometry_type == "Point":
+        return shapely.Point(task.coordinates[0])
+    if task.geometry_type == "LineString":
+        return shapely.LineString(task.coordinates)
+    return shapely.Polygon(task.coordinates)
+
+
+def _route_points(uav: DraftUav, drafts: list[DraftTask]) -> list[tuple[Point, Point]]:
+    """The legs of a route as (from, to) points: to each task's entry, then home."""
+    here, out = uav.base_lonlat, []
+    for t in uav.route:
+        out.append((here, drafts[t].entry))
+        here = drafts[t].exit
+    out.append((here, uav.base_lonlat))
+    return out
+
+
+def _legs(theatre: Theatre, fleet: list[DraftUav],
+          drafts: list[DraftTask]) -> list[tuple[np.ndarray, np.ndarray, bool]]:
+    """Straight route legs in local coordinates, flagged when they leave a base."""
+    out = []
+    for uav in fleet:
+        for i, (a, b) in enumerate(_route_points(uav, drafts) if uav.route else []):
+            if a != b:
+                pa, pb = theatre.local(np.array([a, b]))
+                out.append((pa, pb, i == 0))
+    return out
+
+
+def _paths(fleet: list[DraftUav], drafts: list[DraftTask],
+           zones: list[tuple[Point, ...]]) -> dict[int, list[tuple[float, tuple[Point, ...]]]]:
+    """Each flying UAV's legs as (length, vertices) around the NFZs, computed together."""
+    legs = {u: _route_points(x, drafts) for u, x in enumerate(fleet) if x.route}
+    flat = [leg for ls in legs.values() for leg in ls]
+    found = iter(leg_paths(flat, zones))
+    return {u: [next(found) for _ in ls] for u, ls in legs.items()}
+
+
+def _ids(fleet: list[DraftUav], n_tasks: int, rng: random.Random) -> tuple[list, list]:
+    """UAV ids by type (R1, M1, H1, C1, ...) and task ids in an order unrelated to routes."""
+    seen: dict[str, int] = {}
+    uav_ids = []
+    for x in fleet:
+        seen[x.type] = seen.get(x.type, 0) + 1
+        uav_ids.append(f"{PREFIX[x.type]}{seen[x.type]}")
+    width = len(str(n_tasks))
+    order = list(range(n_tasks))
+    rng.shuffle(order)
+    task_ids = [""] * n_tasks
+    for k, t in enumerate(order):
+        task_ids[t] = f"T{k + 1:0{width}d}"
+    return uav_ids, task_ids
+
+
+def _instance_data(theatre, sites, fleet, drafts, zones, starts, figures, vertices, draws,
+                   fixed_share, n_deps, seed, rng) -> tuple[dict, list[str], list[str]]:
+    uav_ids, task_ids = _ids(fleet, len(drafts), rng)
+    positions = [tuple(float(v) for v in p) for p in theatre.lonlat(np.array(sites))]
+    gcs_data = constraints.gcs_entries(positions, fleet, drafts, vertices, theatre.radius_nm,
+                                       rng)
+    uav_data = []
+    for u, x in enumerate(fleet):
+        s = routes.spec(x.type)
+        entry = {"id": uav_ids[u], "type": x.type, "base": list(x.base_lonlat)}
+        if x.route:
+            entry["fuel_kg"] = constraints.margin(figures[u].fuel_kg, s["max_fuel_kg"], rng)
+            autonomy = constraints.margin(figures[u].flight_time_h, s["autonomy_h"], rng, 1)
+            if autonomy < s["autonomy_h"]:
+                entry["autonomy_h"] = autonomy
+        else:
+            entry["fuel_kg"] = round(s["max_fuel_kg"] * rng.uniform(0.4, 0.8))
+        uav_data.append(entry)
+    fixed = set(rng.sample(range(len(drafts)), round(fixed_share * len(drafts))))
+    task_data = []
+    for t in sorted(range(len(drafts)), key=task_ids.__getitem__):
+        d = drafts[t]
+        coords = [list(p) for p in d.coordinates]
+        geometry = {"type": d.geometry_type,
+                    "coordinates": coords[0] if d.geometry_type == "Point" else
+                    coords if d.geometry_type == "LineString" else [coords + [coords[0]]]}
+        entry = {"id": task_ids[t], "kind": d.kind, "geometry": geometry}
+        if t in fixed:
+            entry["window"] = list(constraints.interval(d, starts[t]))
+        else:
+            entry["duration_h"] = d.duration_h
+        if len(d.sensors) > 1:
+            entry["uavs_required"] = len(d.sensors)
+        task_data.append(entry)
+    deps = [{"type": r, "a": task_ids[a], "b": task_ids[b]}
+            for r, a, b in constraints.draw_dependencies(drafts, starts, n_deps, rng)]
+    lat, lon = theatre.lat0, theatre.lon0
+    description = (
+        f"Generated mission (mpp generate, seed {seed}): {len(drafts)} tasks, {len(fleet)} "
+        f"UAVs, {len(sites)} GCSs, {len(zones)} NFZs in a theatre "
+        f"{2 * theatre.radius_nm:.0f} NM wide around ({lon:.3f}, {lat:.3f}); bases and "
+        "GCSs on the land side of a synthetic coast. Feasible by construction: the "
+        "reference plan is written alongside.")
+    return {
+        "format": INSTANCE_FORMAT,
+        "name": f"gen-t{len(drafts)}-u{len(fleet)}-s{seed}",
+        "description": description,
+        "uavs": uav_data,
+        "gcss": [{"id": f"G{g + 1}", **e} for g, e in enumerate(gcs_data)],
+        "nfzs": [{"id": f"Z{z + 1}", "polygon": [list(p) for p in ring]}
+                 for z, ring in enumerate(zones)],
+        "tasks": task_data,
+        "dependencies": deps,
+    }, uav_ids, task_ids
+
+
+def _plan_data(fleet, drafts, starts, draws, uav_ids, task_ids) -> dict:
+    """The reference plan as ``mpp-plan/1`` JSON (without objectives)."""
+    tasks = {}
+    for t in sorted(range(len(drafts)), key=task_ids.__getitem__):
+        assigned = {uav_ids[u]: {"sensor": s,
+                                 "profile": draws.profiles[u, fleet[u].route.index(t)]}
+                    for u, s in drafts[t].sensors.items()}
+        tasks[task_ids[t]] = {"start_h": starts[t], "uavs": assigned}
+    flying = {uav_ids[u]: {"gcs": f"G{x.gcs + 1}", "sequence": [task_ids[t] for t in x.route],
+                           "return_profile": draws.profiles[u, len(x.route)]}
+              for u, x in enumerate(fleet) if x.route}
+    return {"format": PLAN_FORMAT, "tasks": tasks, "uavs": flying}
+
+
+def _verified(instance_data: dict, plan_data: dict) -> Mission:
+    """Load both as files would be loaded, and insist that the reference is feasible."""
+    instance = instance_from_dict(instance_data)
+    plan = plan_from_dict(plan_data, instance)
+    verdict = evaluate(instance, plan)
+    if not verdict.feasible:
+        raise GeneratorBug(f"the reference plan of {instance.name} fails evaluate: "
+                           + "; ".join(str(v) for v in verdict.violations[:3]))
+    return Mission(instance, plan, verdict, instance_data)
