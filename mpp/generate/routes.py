@@ -190,39 +190,60 @@ def make_task(theatre: Theatre, kind: str, gtype: str, local: np.ndarray, durati
 
 def share_maps(uavs: list[DraftUav], tasks: list[DraftTask], wanted: int,
                rng: random.Random) -> int:
-    """Give up to ``wanted`` MAP tasks a second MAP-capable UAV.
+    """Give up to ``wanted`` MAP tasks a second MAP-capable UAV; return how many.
 
-    The partner is one of the three nearest flying MAP-capable UAVs; the task goes where
-    it lengthens the partner's route least, provided the routes stay acyclic (no two UAVs
-    each waiting for the other) and the partner's budget holds. Returns how many.
+    A UAV takes part in one shared task at most (chains of them would make UAVs wait
+    for each other for hours). The partner is one of the three nearest free flying
+    MAP-capable UAVs; the task goes where the partner would arrive closest to when the
+    owner does, allowing for the detour, provided the routes stay acyclic and the
+    partner's budget holds.
     """
     maps = [t for t, task in enumerate(tasks) if task.kind == "MAP"]
     rng.shuffle(maps)
-    done = 0
+    busy: set[int] = set()
     for t in maps:
-        if done >= wanted:
+        if len(busy) >= 2 * wanted:
             break
         owner = next(iter(tasks[t].sensors))
+        if owner in busy:
+            continue
         partners = [u for u, x in enumerate(uavs)
-                    if x.route and u != owner and capable(x.type, "MAP")]
+                    if x.route and u != owner and u not in busy and capable(x.type, "MAP")]
         partners.sort(key=lambda u: geodesic_nm(uavs[u].base_lonlat, tasks[t].entry))
+        arrival = _arrivals(uavs[owner], tasks)[uavs[owner].route.index(t)]
         for u in partners[:3]:
-            if _insert(uavs, tasks, u, t, rng):
-                done += 1
+            if _insert(uavs, tasks, u, t, arrival, rng):
+                busy |= {owner, u}
                 break
-    return done
+    return len(busy) // 2
 
 
-def _insert(uavs: list[DraftUav], tasks: list[DraftTask], u: int, t: int,
+def _arrivals(uav: DraftUav, tasks: list[DraftTask]) -> list[float]:
+    """Rough arrival time at each task of the route: straight economy legs, no waiting."""
+    speed = spec(uav.type)["profiles"]["economy"]["speed_kt"]
+    here, now, out = uav.base_lonlat, 0.0, []
+    for t in uav.route:
+        now += geodesic_nm(here, tasks[t].entry) / speed
+        out.append(now)
+        now += tasks[t].duration_h
+        here = tasks[t].exit
+    return out
+
+
+def _insert(uavs: list[DraftUav], tasks: list[DraftTask], u: int, t: int, arrival: float,
             rng: random.Random) -> bool:
+    """Insert shared task ``t`` into UAV ``u``'s route, if a position suits it."""
     uav = uavs[u]
     route = uav.route
-    stops = [uav.base_lonlat] + [tasks[x].exit for x in route]
-    nexts = [tasks[x].entry for x in route] + [uav.base_lonlat]
-    cost = [geodesic_nm(a, tasks[t].entry) + geodesic_nm(tasks[t].exit, b) - geodesic_nm(a, b)
-            for a, b in zip(stops, nexts, strict=True)]
+    speed = spec(uav.type)["profiles"]["economy"]["speed_kt"]
     tasks[t].sensors[u] = rng.choice(capable(uav.type, "MAP"))
-    for pos in sorted(range(len(cost)), key=cost.__getitem__):
+    costs = []
+    for pos in range(len(route) + 1):
+        uav.route = route[:pos] + [t] + route[pos:]
+        mismatch = abs(_arrivals(uav, tasks)[pos] - arrival)
+        detour = route_estimate(uav, tasks, u)[0] / speed
+        costs.append((mismatch + detour, pos))
+    for _, pos in sorted(costs):
         uav.route = route[:pos] + [t] + route[pos:]
         if acyclic(uavs) and fits(uav, tasks, u):
             return True

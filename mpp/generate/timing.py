@@ -60,6 +60,7 @@ def start_times(uavs: list[DraftUav], tasks: list[DraftTask], lengths: dict[int,
     free_at: dict[int, float] = {}
     starts = [0.0] * len(tasks)
     timed: list[int] = []
+    aligned: set[int] = set()
     for t in order:
         relaxed = not (set(tasks[t].sensors) & tight)
         lower = 0.0
@@ -77,36 +78,41 @@ def start_times(uavs: list[DraftUav], tasks: list[DraftTask], lengths: dict[int,
                 if lower <= e <= lower + MAX_ALIGN_WAIT_H})
             if events:
                 start = round(events[int(draws.align[t] * len(events))], 3)
+                aligned.add(t)
         starts[t] = start
         timed.append(t)
         for u in tasks[t].sensors:
             free_at[u] = start + tasks[t].duration_h
-    _as_late_as_possible(uavs, tasks, lengths, draws, tight, order, position, starts)
+    _as_late_as_possible(uavs, tasks, lengths, draws, tight, order, position, aligned, starts)
     return starts
 
 
 def _as_late_as_possible(uavs: list[DraftUav], tasks: list[DraftTask],
                          lengths: dict[int, list[float]], draws: Draws, tight: set[int],
                          order: list[int], position: dict[tuple[int, int], int],
-                         starts: list[float]) -> None:
-    """Move the tasks flown only by ``tight`` UAVs as late as their next tasks allow.
+                         aligned: set[int], starts: list[float]) -> None:
+    """Move each task (but the aligned ones) as late as its performers' next tasks allow,
+    keeping the drawn slack before them.
 
-    Waiting in mid-route costs distance and fuel; moved to before the first task it is
-    a later departure and costs nothing.
+    Waiting in mid-route for a partner costs distance and fuel; moved to before the
+    first task it is a later departure and costs nothing.
     """
     for t in reversed(order):
-        if not set(tasks[t].sensors) <= tight:
+        if t in aligned:
             continue
         latest = math.inf
         for u in tasks[t].sensors:
             i = position[u, t]
             route = uavs[u].route
             if i + 1 < len(route):
+                n = route[i + 1]
+                keep = draws.slack_h[n] if not set(tasks[n].sensors) & tight else 0.0
                 speed = spec(uavs[u].type)["profiles"][draws.profiles[u, i + 1]]["speed_kt"]
-                latest = min(latest, starts[route[i + 1]] - lengths[u][i + 1] / speed
+                latest = min(latest, starts[n] - keep - lengths[u][i + 1] / speed
                              - tasks[t].duration_h)
         if starts[t] < latest < math.inf:
-            starts[t] = round(math.floor(latest / TIME_GRID_H + 1e-6) * TIME_GRID_H, 3)
+            starts[t] = max(starts[t], round(
+                math.floor(latest / TIME_GRID_H + 1e-6) * TIME_GRID_H, 3))
 
 
 @dataclass(frozen=True)
