@@ -232,7 +232,7 @@ def _instance_data(theatre, sites, fleet, drafts, zones, starts, figures, vertic
             if autonomy < s["autonomy_h"]:
                 entry["autonomy_h"] = autonomy
         else:
-            entry["fuel_kg"] = round(s["max_fuel_kg"] * rng.uniform(0.4, 0.8))
+            entry["fuel_kg"] = float(round(s["max_fuel_kg"] * rng.uniform(0.4, 0.8)))
         uav_data.append(entry)
     fixed = set(rng.sample(range(len(drafts)), round(fixed_share * len(drafts))))
     task_data = []

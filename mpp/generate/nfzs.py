@@ -62,8 +62,8 @@ def _across(leg: tuple[np.ndarray, np.ndarray, bool], rng: random.Random) -> np.
     a, b, _ = leg
     length = float(np.hypot(*(b - a)))
     centre = a + (b - a) * rng.uniform(0.35, 0.65)
-    along = min(rng.uniform(3.0, 12.0), 0.25 * length)
-    across = min(along * rng.uniform(1.2, 3.0), 35.0)
+    along = min(rng.uniform(4.0, 15.0), 0.25 * length)
+    across = min(along * rng.uniform(1.5, 4.0), 60.0)
     heading = math.atan2(b[1] - a[1], b[0] - a[0])
     return star(centre, along, across, heading, rng.randint(4, 8), rng)
 

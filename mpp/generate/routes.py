@@ -30,6 +30,8 @@ MAX_TASKS = {"URAV": 4, "MALE": 6, "HALE": 6, "UCAV": 4}
 """Tasks per route before other UAVs are preferred (exceeded only when all are full)."""
 BUDGET = 0.75
 """Share of range, autonomy and max fuel a straight-leg route may use."""
+STANDARD_DURATIONS_H = (0.5, 1.0, 1.5)
+"""Common task slots: equal durations make the Allen relation ``equals`` possible."""
 SMALL_FLEETS = {1: ("HALE",), 2: ("UCAV", "HALE"), 3: ("URAV", "UCAV", "HALE")}
 """Fleets too small for all four types: the ones that still cover every task kind."""
 
@@ -163,9 +165,7 @@ def draw_route(theatre: Theatre, uav: DraftUav, u: int, kinds: list[str],
             drawn.append((angle, kind, centre))
         drawn.sort(key=lambda d: d[0])
         for _, kind, centre in drawn:
-            low = min(0.3, longest)
-            duration = round(0.05 * rng.randint(round(low / 0.05), round(longest / 0.05)), 2)
-            duration = max(duration, 0.05)
+            duration = _duration(longest, rng)
             gtype, local = task_shape(kind, centre, duration, rng)
             tasks.append(make_task(theatre, kind, gtype, local, duration,
                                    {u: rng.choice(capable(uav.type, kind))}))
@@ -174,6 +174,15 @@ def draw_route(theatre: Theatre, uav: DraftUav, u: int, kinds: list[str],
             return
         reach *= 0.7
         longest = max(0.1, longest * 0.85)
+
+
+def _duration(longest: float, rng: random.Random) -> float:
+    """0.3 h to ``longest`` on a 0.05 h grid; often a standard 0.5, 1 or 1.5 h slot."""
+    standard = [d for d in STANDARD_DURATIONS_H if d <= longest]
+    if standard and rng.random() < 0.4:
+        return rng.choice(standard)
+    low = min(0.3, longest)
+    return max(0.05, round(0.05 * rng.randint(round(low / 0.05), round(longest / 0.05)), 2))
 
 
 def make_task(theatre: Theatre, kind: str, gtype: str, local: np.ndarray, duration: float,

@@ -71,13 +71,9 @@ def start_times(uavs: list[DraftUav], tasks: list[DraftTask], lengths: dict[int,
             lower = max(lower, earliest + lengths[u][i] / speed)
         start = grid_up(lower + (draws.slack_h[t] if relaxed else 0.0))
         if relaxed and draws.align[t] is not None:
-            duration = tasks[t].duration_h
-            events = sorted({e for a in timed for e in (
-                starts[a], starts[a] + tasks[a].duration_h,
-                starts[a] + tasks[a].duration_h - duration)
-                if lower <= e <= lower + MAX_ALIGN_WAIT_H})
-            if events:
-                start = round(events[int(draws.align[t] * len(events))], 3)
+            event = _event(t, lower, draws.align[t], tasks, timed, starts)
+            if event is not None:
+                start = event
                 aligned.add(t)
         starts[t] = start
         timed.append(t)
@@ -85,6 +81,26 @@ def start_times(uavs: list[DraftUav], tasks: list[DraftTask], lengths: dict[int,
             free_at[u] = start + tasks[t].duration_h
     _as_late_as_possible(uavs, tasks, lengths, draws, tight, order, position, aligned, starts)
     return starts
+
+
+def _event(t: int, lower: float, pick: float, tasks: list[DraftTask], timed: list[int],
+           starts: list[float]) -> float | None:
+    """A time at or after ``lower`` (within `MAX_ALIGN_WAIT_H`) at which ``t`` can start
+    together with, right after, or so as to end with an earlier task; ``pick`` in [0, 1)
+    chooses. Picks below 0.3 prefer the starts of tasks as long as ``t`` (equals)."""
+    duration = tasks[t].duration_h
+
+    def near(e: float) -> bool:
+        return lower <= e <= lower + MAX_ALIGN_WAIT_H
+
+    twins = sorted({starts[a] for a in timed
+                    if abs(tasks[a].duration_h - duration) < 1e-9 and near(starts[a])})
+    if twins and pick < 0.3:
+        return round(twins[int(pick / 0.3 * len(twins))], 3)
+    events = sorted({e for a in timed for e in (
+        starts[a], starts[a] + tasks[a].duration_h, starts[a] + tasks[a].duration_h - duration)
+        if near(e)})
+    return round(events[int(pick * len(events))], 3) if events else None
 
 
 def _as_late_as_possible(uavs: list[DraftUav], tasks: list[DraftTask],
