@@ -3,7 +3,8 @@
 Modules by role: `theatre` (where on Earth, land and sea), `shapes` (task geometries,
 NFZ polygons), `routes` (fleet and reference routes), `nfzs` (zones across the routes),
 `paths` (shortest paths of the reference legs), `timing` (start times and per-UAV
-totals), `constraints` (windows, dependencies, GCSs, fuel), `mission` (`generate`).
+totals), `constraints` (dependencies, GCS figures, margins), `output` (the JSON files),
+`mission` (`generate`, the order of it all and the final check).
 """
 
 from mpp.generate.mission import GeneratorBug, Mission, generate

@@ -18,11 +18,12 @@ import shapely
 
 from mpp.errors import MppError
 from mpp.evaluate import Evaluation, evaluate
-from mpp.generate import constraints, nfzs, routes, timing
+from mpp.generate import nfzs, output, routes, timing
+from mpp.generate.output import Reference
 from mpp.generate.paths import leg_paths
-from mpp.generate.routes import PREFIX, TYPES, DraftTask, DraftUav
+from mpp.generate.routes import TYPES, DraftTask, DraftUav
 from mpp.generate.theatre import Theatre, draw_sites, draw_theatre, near_site
-from mpp.io import INSTANCE_FORMAT, PLAN_FORMAT, instance_from_dict, plan_from_dict, plan_to_dict
+from mpp.io import instance_from_dict, plan_from_dict, plan_to_dict
 from mpp.model import Instance, Plan, Point
 
 ATTEMPTS = 30
@@ -64,9 +65,10 @@ def generate(tasks: int, uavs: int, gcss: int = 3, nfzs: int = 4, *, fixed_share
     _check_arguments(tasks, uavs, gcss, nfzs, fixed_share, dependencies)
     rng = random.Random(seed)
     for _ in range(ATTEMPTS):
-        data = _draft(tasks, uavs, gcss, nfzs, fixed_share, dependencies, seed, rng)
-        if data is not None:
-            return _verified(*data)
+        reference = _draft(tasks, uavs, gcss, nfzs, dependencies, rng)
+        if reference is not None:
+            return _verified(*output.mission_data(reference, fixed_share, dependencies, seed,
+                                                  rng))
     raise MppError(f"no mission with {tasks} tasks for {uavs} UAVs found in {ATTEMPTS} "
                    "drafts (give more UAVs)")
 
@@ -84,9 +86,9 @@ def _check_arguments(tasks: int, uavs: int, gcss: int, nfzs: int, fixed_share: f
                        f"{tasks * (tasks - 1) // 2} pairs, not {dependencies}")
 
 
-def _draft(n_tasks: int, n_uavs: int, n_gcss: int, n_nfzs: int, fixed_share: float,
-           n_deps: int, seed: int, rng: random.Random) -> tuple | None:
-    """One draft of the whole mission; None if it misses a target (the caller redraws)."""
+def _draft(n_tasks: int, n_uavs: int, n_gcss: int, n_nfzs: int, n_deps: int,
+           rng: random.Random) -> Reference | None:
+    """One draft of the timed reference; None if it misses a target (the caller redraws)."""
     theatre = draw_theatre(rng)
     sites = draw_sites(theatre, rng, n_gcss, 0.35 * theatre.radius_nm)
     fleet = _fleet(theatre, sites, n_uavs, n_tasks, rng)
@@ -111,22 +113,14 @@ def _draft(n_tasks: int, n_uavs: int, n_gcss: int, n_nfzs: int, fixed_share: flo
         return None
     lengths = {u: [length for length, _ in ps] for u, ps in paths.items()}
     draws = timing.draw(fleet, len(drafts), min(0.5, 0.6 * n_deps / n_tasks), rng)
-    tight: set[int] = set()
-    for _ in range(3):
-        starts = timing.start_times(fleet, drafts, lengths, draws, tight)
-        figures = {u: timing.totals(fleet[u], u, drafts, lengths[u], starts, draws.profiles)
-                   for u in flying}
-        over = {u for u in flying if not timing.within(fleet[u], figures[u], LIMIT_SHARE)}
-        if not over:
-            break
-        tight |= over
-    else:
+    timed = timing.within_limits(fleet, drafts, lengths, draws, LIMIT_SHARE)
+    if timed is None:
         return None
-    vertices = {u: [v for _, v in ps] for u, ps in paths.items()}
-    instance, uav_ids, task_ids = _instance_data(
-        theatre, sites, fleet, drafts, zones, starts, figures, vertices, draws, fixed_share,
-        n_deps, seed, rng)
-    return instance, _plan_data(fleet, drafts, starts, draws, uav_ids, task_ids)
+    starts, figures = timed
+    sites_lonlat = [(float(x), float(y)) for x, y in theatre.lonlat(np.array(sites))]
+    return Reference(theatre, sites_lonlat, fleet, drafts, zones,
+                     {u: [v for _, v in ps] for u, ps in paths.items()}, starts, figures,
+                     draws.profiles)
 
 
 def _could_share(fleet: list[DraftUav]) -> bool:
@@ -198,92 +192,6 @@ def _paths(fleet: list[DraftUav], drafts: list[DraftTask],
     flat = [leg for ls in legs.values() for leg in ls]
     found = iter(leg_paths(flat, zones))
     return {u: [next(found) for _ in ls] for u, ls in legs.items()}
-
-
-def _ids(fleet: list[DraftUav], n_tasks: int, rng: random.Random) -> tuple[list, list]:
-    """UAV ids by type (R1, M1, H1, C1, ...) and task ids in an order unrelated to routes."""
-    seen: dict[str, int] = {}
-    uav_ids = []
-    for x in fleet:
-        seen[x.type] = seen.get(x.type, 0) + 1
-        uav_ids.append(f"{PREFIX[x.type]}{seen[x.type]}")
-    width = len(str(n_tasks))
-    order = list(range(n_tasks))
-    rng.shuffle(order)
-    task_ids = [""] * n_tasks
-    for k, t in enumerate(order):
-        task_ids[t] = f"T{k + 1:0{width}d}"
-    return uav_ids, task_ids
-
-
-def _instance_data(theatre, sites, fleet, drafts, zones, starts, figures, vertices, draws,
-                   fixed_share, n_deps, seed, rng) -> tuple[dict, list[str], list[str]]:
-    uav_ids, task_ids = _ids(fleet, len(drafts), rng)
-    positions = [tuple(float(v) for v in p) for p in theatre.lonlat(np.array(sites))]
-    gcs_data = constraints.gcs_entries(positions, fleet, drafts, vertices, theatre.radius_nm,
-                                       rng)
-    uav_data = []
-    for u, x in enumerate(fleet):
-        s = routes.spec(x.type)
-        entry = {"id": uav_ids[u], "type": x.type, "base": list(x.base_lonlat)}
-        if x.route:
-            entry["fuel_kg"] = constraints.margin(figures[u].fuel_kg, s["max_fuel_kg"], rng)
-            autonomy = constraints.margin(figures[u].flight_time_h, s["autonomy_h"], rng, 1)
-            if autonomy < s["autonomy_h"]:
-                entry["autonomy_h"] = autonomy
-        else:
-            entry["fuel_kg"] = float(round(s["max_fuel_kg"] * rng.uniform(0.4, 0.8)))
-        uav_data.append(entry)
-    fixed = set(rng.sample(range(len(drafts)), round(fixed_share * len(drafts))))
-    task_data = []
-    for t in sorted(range(len(drafts)), key=task_ids.__getitem__):
-        d = drafts[t]
-        coords = [list(p) for p in d.coordinates]
-        geometry = {"type": d.geometry_type,
-                    "coordinates": coords[0] if d.geometry_type == "Point" else
-                    coords if d.geometry_type == "LineString" else [coords + [coords[0]]]}
-        entry = {"id": task_ids[t], "kind": d.kind, "geometry": geometry}
-        if t in fixed:
-            entry["window"] = list(constraints.interval(d, starts[t]))
-        else:
-            entry["duration_h"] = d.duration_h
-        if len(d.sensors) > 1:
-            entry["uavs_required"] = len(d.sensors)
-        task_data.append(entry)
-    deps = [{"type": r, "a": task_ids[a], "b": task_ids[b]}
-            for r, a, b in constraints.draw_dependencies(drafts, starts, n_deps, rng)]
-    lat, lon = theatre.lat0, theatre.lon0
-    description = (
-        f"Generated mission (mpp generate, seed {seed}): {len(drafts)} tasks, {len(fleet)} "
-        f"UAVs, {len(sites)} GCSs, {len(zones)} NFZs in a theatre "
-        f"{2 * theatre.radius_nm:.0f} NM wide around ({lon:.3f}, {lat:.3f}); bases and "
-        "GCSs on the land side of a synthetic coast. Feasible by construction: the "
-        "reference plan is written alongside.")
-    return {
-        "format": INSTANCE_FORMAT,
-        "name": f"gen-t{len(drafts)}-u{len(fleet)}-s{seed}",
-        "description": description,
-        "uavs": uav_data,
-        "gcss": [{"id": f"G{g + 1}", **e} for g, e in enumerate(gcs_data)],
-        "nfzs": [{"id": f"Z{z + 1}", "polygon": [list(p) for p in ring]}
-                 for z, ring in enumerate(zones)],
-        "tasks": task_data,
-        "dependencies": deps,
-    }, uav_ids, task_ids
-
-
-def _plan_data(fleet, drafts, starts, draws, uav_ids, task_ids) -> dict:
-    """The reference plan as ``mpp-plan/1`` JSON (without objectives)."""
-    tasks = {}
-    for t in sorted(range(len(drafts)), key=task_ids.__getitem__):
-        assigned = {uav_ids[u]: {"sensor": s,
-                                 "profile": draws.profiles[u, fleet[u].route.index(t)]}
-                    for u, s in drafts[t].sensors.items()}
-        tasks[task_ids[t]] = {"start_h": starts[t], "uavs": assigned}
-    flying = {uav_ids[u]: {"gcs": f"G{x.gcs + 1}", "sequence": [task_ids[t] for t in x.route],
-                           "return_profile": draws.profiles[u, len(x.route)]}
-              for u, x in enumerate(fleet) if x.route}
-    return {"format": PLAN_FORMAT, "tasks": tasks, "uavs": flying}
 
 
 def _verified(instance_data: dict, plan_data: dict) -> Mission:

@@ -166,6 +166,26 @@ def totals(uav: DraftUav, u: int, tasks: list[DraftTask], lengths: list[float],
     return Totals(distance, free_at + hours - departure, fuel)
 
 
+def within_limits(uavs: list[DraftUav], tasks: list[DraftTask], lengths: dict[int, list[float]],
+                  draws: Draws, share: float) -> tuple[list[float], dict[int, Totals]] | None:
+    """Start times and per-UAV totals with every UAV within ``share`` of its limits.
+
+    A UAV over a limit is timed again without delay, slack or alignment (its waits moved
+    before departure); None if that is not enough.
+    """
+    flying = [u for u, x in enumerate(uavs) if x.route]
+    tight: set[int] = set()
+    for _ in range(3):
+        starts = start_times(uavs, tasks, lengths, draws, tight)
+        figures = {u: totals(uavs[u], u, tasks, lengths[u], starts, draws.profiles)
+                   for u in flying}
+        over = {u for u in flying if not within(uavs[u], figures[u], share)}
+        if not over:
+            return starts, figures
+        tight |= over
+    return None
+
+
 def within(uav: DraftUav, figures: Totals, share: float) -> bool:
     """Whether ``figures`` use at most ``share`` of the type's range, autonomy and fuel."""
     s = spec(uav.type)
