@@ -280,8 +280,10 @@ def _solve(args: argparse.Namespace) -> int:
         print(f"  GA generation {row.generation}: front {row.front_size}, "
               f"{row.evaluations} evaluations", file=sys.stderr, flush=True)
 
-    def on_progress(steps: int, size: int) -> None:
-        print(f"  search: {steps} steps, front {size}", file=sys.stderr, flush=True)
+    def on_progress(steps: int, points: list) -> None:
+        best = min(p[0] for p in points) if points else float("nan")
+        print(f"  search: {steps} steps, front {len(points)}, best {objectives[0]} "
+              f"{best:.4f}", file=sys.stderr, flush=True)
 
     print(f"solving {instance.name} ({args.method}, objectives {', '.join(objectives)}, "
           f"{args.time_limit:g} s)", file=sys.stderr, flush=True)

@@ -33,7 +33,7 @@ EXACT_SHARE = 0.5
 def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makespan_h"), *,
           method: str = "auto", time_limit: float = 60.0, seed: int = 0,
           on_point: Callable | None = None, on_generation: Callable | None = None,
-          on_progress: Callable[[int, int], None] | None = None) -> Front:
+          on_progress: Callable[[int, list[tuple[float, ...]]], None] | None = None) -> Front:
     """The Pareto front of ``instance`` within ``time_limit`` seconds in all.
 
     ``exact``: the epsilon-constraint front (`mpp.mobb`), ``exact: false`` if unproven.

@@ -84,13 +84,13 @@ class SearchStats:
 
 def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: float = 60.0,
               seed: int = 0, iterations: int | None = None, initial: Sequence[Plan] = (),
-              progress: Callable[[int, int], None] | None = None
+              progress: Callable[[int, list[tuple[float, ...]]], None] | None = None
               ) -> tuple[Front, SearchStats]:
     """The non-dominated plans a ruin-and-recreate search finds within ``time_limit``
     seconds (or ``iterations`` steps, which makes it independent of the machine).
 
-    ``initial`` plans (e.g. an exact front's) join the archive. ``progress(iteration,
-    archive size)`` is called about once a second.
+    ``initial`` plans (e.g. an exact front's) join the archive. ``progress(steps,
+    points)`` is called about once a second with the archive's points so far.
     """
     objectives = tuple(objectives)
     for name in objectives:
@@ -157,7 +157,7 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
                 accepted += 1
         done += 1
         if progress and time.perf_counter() - last_report >= 1.0:
-            progress(done, len(archive.entries))
+            progress(done, [v for v, _ in archive.entries])
             last_report = time.perf_counter()
 
     seconds = time.perf_counter() - started
