@@ -4,6 +4,7 @@ and the decoding of a CP solution into an evaluated `Plan`.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -51,6 +52,10 @@ class Result:
         return self.evaluation.objectives if self.evaluation else None
 
 
+HINT_SHARE = 0.2
+"""At most this share of a solve's time limit goes to completing its hint."""
+
+
 def default_workers() -> int:
     """CP-SAT's portfolio of 8 workers: faster than one per core even on 2 cores
     (docs/benchmarks.md)."""
@@ -77,7 +82,7 @@ class Solver:
     def solve(self, objective: Sequence[str], bounds: Mapping[str, int] | None = None, *,
               time_limit: float | None = None, workers: int | None = None,
               hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = (),
-              tie: float = 0.0) -> Result:
+              tie: float = 0.0, complete_hint: bool = False) -> Result:
         """Minimise ``objective`` lexicographically under CP-unit ``bounds``; the later
         stages keep the first objective within ``tie`` (relative) of its optimum, so that
         rounding noise in it cannot cost the next one (repeat the first objective at the
@@ -93,6 +98,9 @@ class Solver:
             model.add(mm.objective[name] <= limit)
         if hint is not None:
             self._add_hint(model, hint)
+            if complete_hint:
+                budget = HINT_SHARE * time_limit if time_limit is not None else None
+                self._complete_hint(model, workers, budget)
         if assumptions:
             model.add_assumptions(assumptions)
         solver = cp_model.CpSolver()
@@ -193,6 +201,29 @@ class Solver:
             return exact
         return plan
 
+    @staticmethod
+    def _complete_hint(model: cp_model.CpModel, workers: int | None,
+                       time_limit: float | None) -> None:
+        """Turn the hint on ``model``'s decisions into a hint on every variable: solve a
+        copy with the hinted Booleans fixed (only the timing is left to find) and hint its
+        solution. CP-SAT repairs a partial hint by search, which at 25 tasks and more
+        often finds nothing; a complete feasible hint is a first solution at once. The
+        hint stays partial if the copy has no solution within ``time_limit``."""
+        fixed = model.clone()
+        hint = fixed.proto.solution_hint
+        for index, value in zip(hint.vars, hint.values, strict=True):
+            domain = fixed.proto.variables[index].domain
+            if list(domain) == [0, 1]:
+                fixed.add(fixed.get_bool_var_from_proto_index(index) == value)
+        solver = cp_model.CpSolver()
+        configure(solver, workers, time_limit)
+        if solver.solve(fixed) not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return
+        model.clear_hints()
+        values = solver.response_proto.solution
+        model.proto.solution_hint.vars.extend(range(len(values)))
+        model.proto.solution_hint.values.extend(values)
+
     def _add_hint(self, model: cp_model.CpModel, plan: Plan) -> None:
         """Hint the decisions of ``plan`` (assignments, legs, profiles, GCSs)."""
         mm, inst = self.mission, self.instance
@@ -218,22 +249,31 @@ class Solver:
                 inst.tasks[t].id, TaskPlan(0, FrozenMap())).uavs)
         for arc in mm.arcs:
             model.add_hint(arc.literal, (arc.u, arc.i, arc.j, arc.profile) in on)
+        for t, task in enumerate(inst.tasks):
+            if not task.fixed and task.id in plan.tasks:
+                model.add_hint(mm.start[t], math.ceil(plan.tasks[task.id].start_h
+                                                      / mm.time_unit_h - 1e-9))
 
 
 def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping[str, float]
              | None = None, *, time_limit: float | None = None, workers: int | None = None,
              hint: Plan | None = None) -> Result:
     """The best plan for ``objective`` (a name or a lexicographic list of names), with
-    every objective in ``bounds`` at most its value; the plan is checked by `evaluate`."""
+    every objective in ``bounds`` at most its value; the plan is checked by `evaluate`.
+    Without a ``hint``, the regret-insertion plan for the first objective is the hint."""
     from mpp.cp.explain import explain_infeasibility
+    from mpp.heuristic import construct
 
     names = [objective] if isinstance(objective, str) else list(objective)
-    solver = Solver(instance)
     for name in [*names, *(bounds or {})]:
         if name not in OBJECTIVES:
             raise MppError(f"unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
+    if hint is None:
+        hint = construct(instance, names[0])
+    solver = Solver(instance)
     units = {n: solver.mission.to_units(n, v) for n, v in (bounds or {}).items()}
-    result = solver.solve(names, units, time_limit=time_limit, workers=workers, hint=hint)
+    result = solver.solve(names, units, time_limit=time_limit, workers=workers, hint=hint,
+                          complete_hint=True)
     if result.status == Status.INFEASIBLE and not bounds:
         explain_infeasibility(instance, time_limit=time_limit)
     return result
