@@ -13,7 +13,7 @@ from mpp.errors import InfeasibleError, InstanceError, MppError, PlanError
 from mpp.evaluate import Evaluation, Violation, evaluate
 from mpp.front import Front
 from mpp.ga import nsga2
-from mpp.generate import generate
+from mpp.generator import generate
 from mpp.io import load_front, load_instance, load_plan, save_front, save_plan
 from mpp.mobb import exact_front
 from mpp.model import OBJECTIVES, Instance, Plan

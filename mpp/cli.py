@@ -299,7 +299,7 @@ def _solve(args: argparse.Namespace) -> int:
 
 
 def _generate(args: argparse.Namespace) -> int:
-    from mpp.generate import generate
+    from mpp.generator import generate
     from mpp.io import write_json
 
     for path in (args.output, args.plan):

@@ -15,7 +15,7 @@ import sys
 import time
 from pathlib import Path
 
-from mpp.generate import generate
+from mpp.generator import generate
 from mpp.io import write_json
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from mpp import catalogue
 from mpp.cli import main
 from mpp.evaluate import evaluate
-from mpp.generate import Mission, generate
+from mpp.generator import Mission, generate
 from mpp.geo import Obstacles, geodesic_nm_many, polyline_nm
 from mpp.io import instance_from_dict, load_instance, load_plan, plan_from_dict
 from mpp.model import ALLEN_RELATIONS, VEHICLE_RELATIONS
@@ -232,3 +232,11 @@ def test_cli_bad_arguments(bad, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("mpp: error: ") and "Traceback" not in err[0]
     assert not (tmp_path / "m.json").exists()
+
+
+def test_public_api():
+    """``mpp.generate`` is the function; its package ``mpp.generator`` stays importable."""
+    import mpp
+    import mpp.generator.mission
+
+    assert mpp.generate is mpp.generator.mission.generate

@@ -13,7 +13,7 @@ import math
 import random
 from dataclasses import dataclass
 
-from mpp.generate.routes import DraftTask, DraftUav, spec, task_speed, topological_order
+from mpp.generator.routes import DraftTask, DraftUav, spec, task_speed, topological_order
 
 TIME_GRID_H = 1e-3
 MAX_ALIGN_WAIT_H = 1.0

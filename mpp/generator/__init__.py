@@ -7,6 +7,6 @@ totals), `constraints` (dependencies, GCS figures, margins), `output` (the JSON 
 `mission` (`generate`, the order of it all and the final check).
 """
 
-from mpp.generate.mission import GeneratorBug, Mission, generate
+from mpp.generator.mission import GeneratorBug, Mission, generate
 
 __all__ = ["GeneratorBug", "Mission", "generate"]

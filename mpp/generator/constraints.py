@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from mpp.evaluate import allen_holds
-from mpp.generate.routes import TYPES, DraftTask, DraftUav
+from mpp.generator.routes import TYPES, DraftTask, DraftUav
 from mpp.geo import geodesic_nm_many
 from mpp.model import ALLEN_RELATIONS, Point
 

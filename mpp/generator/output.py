@@ -6,10 +6,10 @@ from __future__ import annotations
 import random
 from dataclasses import dataclass
 
-from mpp.generate import constraints, routes
-from mpp.generate.routes import PREFIX, DraftTask, DraftUav
-from mpp.generate.theatre import Theatre
-from mpp.generate.timing import Totals
+from mpp.generator import constraints, routes
+from mpp.generator.routes import PREFIX, DraftTask, DraftUav
+from mpp.generator.theatre import Theatre
+from mpp.generator.timing import Totals
 from mpp.io import INSTANCE_FORMAT, PLAN_FORMAT
 from mpp.model import Point
 

@@ -18,11 +18,11 @@ import shapely
 
 from mpp.errors import MppError
 from mpp.evaluate import Evaluation, evaluate
-from mpp.generate import nfzs, output, routes, timing
-from mpp.generate.output import Reference
-from mpp.generate.paths import leg_paths
-from mpp.generate.routes import TYPES, DraftTask, DraftUav
-from mpp.generate.theatre import Theatre, draw_sites, draw_theatre, near_site
+from mpp.generator import nfzs, output, routes, timing
+from mpp.generator.output import Reference
+from mpp.generator.paths import leg_paths
+from mpp.generator.routes import TYPES, DraftTask, DraftUav
+from mpp.generator.theatre import Theatre, draw_sites, draw_theatre, near_site
 from mpp.io import instance_from_dict, plan_from_dict, plan_to_dict
 from mpp.model import Instance, Plan, Point
 

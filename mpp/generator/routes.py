@@ -17,8 +17,8 @@ import numpy as np
 import shapely
 
 from mpp import catalogue
-from mpp.generate.shapes import task_shape
-from mpp.generate.theatre import Theatre
+from mpp.generator.shapes import task_shape
+from mpp.generator.theatre import Theatre
 from mpp.geo import geodesic_nm
 from mpp.model import Point
 

@@ -15,8 +15,8 @@ import numpy as np
 import shapely
 
 from mpp.errors import MppError
-from mpp.generate.shapes import star
-from mpp.generate.theatre import Theatre
+from mpp.generator.shapes import star
+from mpp.generator.theatre import Theatre
 from mpp.model import Point
 
 CLEARANCE_DEG = 0.02
