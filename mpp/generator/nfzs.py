@@ -3,7 +3,8 @@
 Each zone is a small star polygon (convex or mildly concave) centred on a straight leg of
 a route and stretched across it. It keeps clear of every base, GCS and task geometry and
 of the other zones, so every point stays outside and reachable. The first zone lies
-across a leg from a base to a task.
+across a leg from a base to a task. A zone that finds no place across a leg after 150
+tries goes anywhere in the theatre.
 """
 
 from __future__ import annotations
