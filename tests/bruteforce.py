@@ -179,6 +179,19 @@ INSTANCES: dict[str, dict] = {
         [{"id": "t1", "kind": "TP", "geometry": _pt(-3.2, 40.4), "duration_h": 0.5},
          {"id": "t2", "kind": "MON", "geometry": _pt(-2.8, 40.35), "window": [2.5, 3.0]},
          {"id": "t3", "kind": "TP", "geometry": _pt(-2.5, 40.2), "duration_h": 0.6}]),
+    "trade_off": _inst(
+        "trade_off",
+        "The start times trade distance against makespan: the MALE photographs u on its "
+        "base and then f (fixed, at the same point) 0.03 h after u can end at the "
+        "earliest; u meets the URAV's long MON b, whose end decides the makespan. Delaying "
+        "u by up to 0.03 h shortens the MALE's loiter (100 NM/h) and delays the makespan "
+        "as much: the front is one segment of a single decision set.",
+        [{"id": "male", "type": "MALE", "base": [-3.0, 40.0], "fuel_kg": 2500},
+         {"id": "urav", "type": "URAV", "base": [-3.2, 40.2], "fuel_kg": 500}],
+        [{"id": "u", "kind": "TP", "geometry": _pt(-3.0, 40.0), "duration_h": 0.5},
+         {"id": "f", "kind": "TP", "geometry": _pt(-3.0, 40.0), "window": [0.53, 1.0]},
+         {"id": "b", "kind": "MON", "geometry": _pt(-3.2, 40.3), "duration_h": 2.0}],
+        dependencies=[{"type": "meets", "a": "u", "b": "b"}]),
 }
 """Tiny feasible instances around 40N 3W (tens of NM), 3-4 tasks, 2-3 UAVs each."""
 
@@ -483,27 +496,53 @@ class TimingLP:
     def solve(self, objective: str) -> tuple[dict[str, float], float] | None:
         """The optimal starts for ``objective`` and the objective value this LP predicts
         for them (None if no timing is feasible)."""
+        lp_objective = "makespan_h" if objective == "uavs" else objective
+        starts = self.solve_weighted({lp_objective: 1.0})
+        return None if starts is None else (starts, self.predict(objective, starts))
+
+    def _terms(self, objective: str) -> dict:
+        """The LP variables' coefficients in ``objective`` (its constant left out)."""
+        if objective == "makespan_h":
+            return {self.makespan: 1.0}
+        coefs: dict = {}
+        if objective == "uavs":
+            return coefs
+        for uid, seq in self.decision.sequences.items():
+            w = weight(self.instance, objective, uid)
+            for var, sign in ((self.start[seq[-1]], 1.0), (self.start[seq[0]], -1.0)):
+                coefs[var] = coefs.get(var, 0.0) + sign * w
+        return coefs
+
+    def solve_weighted(self, weights: Mapping[str, float],
+                       caps: Mapping[str, float] | None = None) -> dict[str, float] | None:
+        """The starts minimising ``sum weights[n] * n`` with each objective ``n`` in
+        ``caps`` (its true value, constant included) at most ``caps[n]``; None if no
+        timing is feasible."""
         if not self.feasible:
             return None
-        solver, d = self.solver, self.decision
+        solver = self.solver
         obj = solver.Objective()
         obj.Clear()
-        lp_objective = "makespan_h" if objective == "uavs" else objective
-        if lp_objective == "makespan_h":
-            obj.SetCoefficient(self.makespan, 1.0)
-        else:
-            coefs: dict = {}
-            for uid, seq in d.sequences.items():
-                w = weight(self.instance, objective, uid)
-                for var, sign in ((self.start[seq[-1]], 1.0), (self.start[seq[0]], -1.0)):
-                    coefs[var] = coefs.get(var, 0.0) + sign * w
-            for var, c in coefs.items():
-                obj.SetCoefficient(var, c)
+        for name, w in weights.items():
+            for var, c in self._terms(name).items():
+                obj.SetCoefficient(var, obj.GetCoefficient(var) + w * c)
         obj.SetMinimization()
-        if solver.Solve() != pywraplp.Solver.OPTIMAL:
-            return None
-        starts = {t: v.solution_value() for t, v in self.start.items()}
-        return starts, self.predict(objective, starts)
+        rows = []
+        for name, value in (caps or {}).items():
+            const = self.predict(name, {t: 0.0 for t in self.start})
+            if name == "makespan_h":
+                const = 0.0
+            row = solver.Constraint(-solver.infinity(), value - const)
+            for var, c in self._terms(name).items():
+                row.SetCoefficient(var, c)
+            rows.append(row)
+        try:
+            if solver.Solve() != pywraplp.Solver.OPTIMAL:
+                return None
+            return {t: v.solution_value() for t, v in self.start.items()}
+        finally:
+            for row in rows:  # GLOP keeps rows: make them void for the next solve
+                row.SetBounds(-solver.infinity(), solver.infinity())
 
     def predict(self, objective: str, starts: Mapping[str, float]) -> float:
         """``objective`` of this decision set with ``starts``, by the LP's formulas."""
@@ -612,3 +651,99 @@ def brute_force(instance: Instance, objectives: Sequence[str] = OBJECTIVES) -> B
 def brute_force_named(name: str) -> BruteForce:
     """`brute_force` of a named instance, computed once per test session."""
     return brute_force(load(name))
+
+
+# ----------------------------------------------------------------------------- trade-offs
+
+def pareto(points: Sequence[Sequence[float]]) -> list[tuple[float, ...]]:
+    """The distinct points that no other point dominates (minimising), sorted.
+
+    Written apart from `mpp.front` so that the reference does not share its code: in
+    sorted order a point can only be dominated by an earlier one, and by a kept one if by
+    any (dominance is transitive)."""
+    kept: list[tuple[float, ...]] = []
+    for p in sorted(set(map(tuple, points))):
+        if not any(all(a <= b for a, b in zip(q, p, strict=True)) for q in kept):
+            kept.append(p)
+    return kept
+
+
+def _lexicographic(lp: TimingLP, order: Sequence[str], caps: Mapping[str, float]
+                   ) -> dict[str, float] | None:
+    """The starts minimising ``order`` lexicographically within ``caps``."""
+    caps = dict(caps)
+    starts = None
+    for name in order:
+        starts = lp.solve_weighted({name: 1.0}, caps)
+        if starts is None:
+            return None
+        value = lp.predict(name, starts)
+        caps[name] = min(caps.get(name, value), value) + 1e-9 * max(1.0, abs(value))
+    return starts
+
+
+TRADE_OFF_SAMPLES = (0.25, 0.5, 0.75)
+"""Where, on each edge of a decision set's (f, g) trade-off, `trade_off` adds the
+convex combination of the edge's two timings."""
+
+
+def trade_off(lp: TimingLP, f: str, g: str, caps: Mapping[str, float] | None = None
+              ) -> list[dict[str, float]]:
+    """Timings spanning one decision set's whole (f, g) trade-off over its start times.
+
+    The feasible starts form a polytope; f is linear in them and g linear or the
+    makespan (convex), so the Pareto set in (f, g) is a convex chain. Its vertices are
+    found by the dichotomic (NISE) method: from the two lexicographic optima, minimise
+    the weighted sum normal to the edge between two known vertices; a value below the
+    edge is a new vertex between them. Points inside each edge are convex combinations
+    of its ends' starts (`TRADE_OFF_SAMPLES`), which are feasible and, by convexity, no
+    worse than the edge. ``uavs`` does not depend on the starts: its trade-off is one
+    point."""
+    caps = caps or {}
+    if "uavs" in (f, g):
+        one = _lexicographic(lp, [n for n in (f, g) if n != "uavs"], caps)
+        return [] if one is None else [one]
+    a, b = _lexicographic(lp, (f, g), caps), _lexicographic(lp, (g, f), caps)
+    if a is None or b is None:
+        return []
+
+    def vec(starts: Mapping[str, float]) -> tuple[float, float]:
+        return lp.predict(f, starts), lp.predict(g, starts)
+
+    def between(a: dict, b: dict) -> list[dict]:
+        (fa, ga), (fb, gb) = vec(a), vec(b)
+        wf, wg = ga - gb, fb - fa
+        if wf <= 1e-9 * max(1.0, abs(ga)) or wg <= 1e-9 * max(1.0, abs(fb)):
+            return []
+        c = lp.solve_weighted({f: wf, g: wg}, caps)
+        if c is None:
+            return []
+        fc, gc = vec(c)
+        if wf * fc + wg * gc >= wf * fa + wg * ga - 1e-9 * (wf * abs(fa) + wg * abs(ga) + 1):
+            return []
+        return [*between(a, c), c, *between(c, b)]
+
+    vertices = [a, *between(a, b), b]
+    out = [vertices[0]]
+    for p, q in zip(vertices, vertices[1:], strict=False):
+        out += [{t: (1 - k) * p[t] + k * q[t] for t in p} for k in TRADE_OFF_SAMPLES]
+        out.append(q)
+    return out
+
+
+FRONT_REL = 1e-3
+"""MODEL.md: an exact front is exact up to 1e-3 relative."""
+
+
+def no_worse(a: Sequence[float], b: Sequence[float]) -> bool:
+    """``a`` is at most ``b`` in every objective, up to `FRONT_REL`."""
+    return all(x <= y + FRONT_REL * max(1.0, abs(y)) for x, y in zip(a, b, strict=True))
+
+
+def beats(b: Sequence[float], e: Sequence[float]) -> bool:
+    """``b`` dominates ``e`` for real: no worse anywhere (up to 1e-6 relative rounding)
+    and better by more than `FRONT_REL` somewhere. (No worse up to `FRONT_REL` would
+    also flag a true Pareto point ``e`` of a continuous trade-off, which a point within
+    1e-3 of it in one objective beats by far in the other.)"""
+    return all(x <= y + 1e-6 * max(1.0, abs(y)) for x, y in zip(b, e, strict=True)) and any(
+        x < y - FRONT_REL * max(1.0, abs(y)) for x, y in zip(b, e, strict=True))

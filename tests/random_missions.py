@@ -23,11 +23,10 @@ import random
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from bruteforce import TimingLP, decisions, weight
+from bruteforce import TimingLP, beats, decisions, no_worse, pareto, weight
 
 from mpp.errors import InfeasibleError, InstanceError
 from mpp.evaluate import evaluate
-from mpp.front import nondominated
 from mpp.io import instance_from_dict, plan_to_dict
 from mpp.model import OBJECTIVES, Instance
 
@@ -183,8 +182,6 @@ def small_mission(rng: random.Random, limit: int = 5000, attempts: int = 1000
 
 OPT_REL, OPT_ABS = 1e-6, 1e-9
 """An optimum must equal the brute force's within this relative (plus absolute) margin."""
-FRONT_REL = 1e-3
-"""MODEL.md: an exact front is exact up to 1e-3 relative (tests/mobb/test_exact_front.py)."""
 LINEAR = ("flight_time_h", "cost", "distance_nm", "fuel_kg")
 EPS_LEVELS = (0.25, 0.5, 0.75)
 """Where, between a decision set's two lexicographic (f, makespan) points, the
@@ -205,7 +202,7 @@ class Brute:
     def front(self, objectives: Sequence[str]) -> list[tuple[float, ...]]:
         idx = [OBJECTIVES.index(n) for n in objectives]
         pts = [tuple(v[i] for i in idx) for v in self.vectors]
-        return [pts[i] for i in nondominated(pts)]
+        return pareto(pts)
 
 
 def _linear_coefs(lp: TimingLP, objective: str) -> dict:
@@ -350,20 +347,6 @@ def check_optima(instance: Instance, reference: Brute, objectives: Sequence[str]
     return problems
 
 
-def _no_worse(a, b) -> bool:
-    return all(x <= y + FRONT_REL * max(1.0, abs(y)) for x, y in zip(a, b, strict=True))
-
-
-def _beats(b, e) -> bool:
-    """``b`` dominates ``e`` for real: no worse anywhere (up to 1e-6 relative rounding)
-    and better by more than the front's resolution somewhere. (test_exact_front.py's
-    rule, no worse up to 1e-3, also flags a true Pareto point ``e`` that a brute point
-    within 1e-3 of it in one objective beats by far in the other; such an ``e`` is on
-    the brute-force front too.)"""
-    return all(x <= y + OPT_REL * max(1.0, abs(y)) for x, y in zip(b, e, strict=True)) and any(
-        x < y - FRONT_REL * max(1.0, abs(y)) for x, y in zip(b, e, strict=True))
-
-
 def check_front(instance: Instance, reference: Brute, objectives: Sequence[str], *,
                 time_limit: float = 300.0, workers: int | None = None) -> list[dict]:
     """`mpp.exact_front` against the brute-force front (tests/mobb/test_exact_front.py's
@@ -386,10 +369,10 @@ def check_front(instance: Instance, reference: Brute, objectives: Sequence[str],
     problems = []
     if not front.exact:
         problems.append({**base, "why": "front not proven exact"})
-    missed = [b for b in brute_pts if not any(_no_worse(e, b) for e in front.points)]
+    missed = [b for b in brute_pts if not any(no_worse(e, b) for e in front.points)]
     if missed:
         problems.append({**base, "why": "missed brute-force points", "missed": missed})
-    beaten = [e for e in front.points if any(_beats(b, e) for b in brute_pts)]
+    beaten = [e for e in front.points if any(beats(b, e) for b in brute_pts)]
     if beaten:
         problems.append({**base, "why": "exact points dominated by brute force",
                          "beaten": [list(e) for e in beaten]})

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import pytest
 
+import mpp.mobb
 import mpp.plotting
 from mpp.cli import main
 from mpp.io import load_front, load_instance
@@ -38,12 +39,27 @@ def test_existing_folder_is_kept_without_force(tmp_path):
     assert (out / "mine.txt").read_text() == "mine"
 
 
-def test_auto_falls_back_to_the_heuristic_when_the_exact_front_is_not_proven():
-    """With no time for a proof, auto returns the heuristic-completed, inexact front."""
-    instance = load_instance(ROOT / "instances/4d.json")
-    front = solve(instance, method="auto", time_limit=0.05, seed=1)
+def test_auto_falls_back_to_the_heuristic_when_the_exact_front_is_not_proven(monkeypatch):
+    """When the exact front stops unproven (here after one sub-solve, a budget that does
+    not depend on the machine's speed, unlike a time limit too short to prove 4d), auto
+    returns the heuristic-completed, inexact front, which keeps the exact point or
+    beats it."""
+    instance = load_instance(ROOT / "instances/1.json")
+    real = mpp.mobb.exact_front
+
+    def one_subsolve(*args, **kwargs):
+        kwargs.pop("time_limit", None)
+        return real(*args, **kwargs, max_subsolves=1)
+
+    monkeypatch.setattr(mpp.mobb, "exact_front", one_subsolve)
+    exact = one_subsolve(instance, ("distance_nm", "makespan_h"))
+    assert not exact.exact and len(exact) == 1
+    front = solve(instance, method="auto", time_limit=1.0, seed=1)
     assert not front.exact and front.method == "exact+lns"
-    assert len(front) >= 1
+    assert front.stats["exact_points"] == 1 and front.stats["exact_subsolves"] == 1
+    assert any(all(p <= e + 1e-9 * max(1.0, e) for p, e in zip(point, exact.points[0],
+                                                                strict=True))
+               for point in front.points)
 
 
 def test_a_failure_while_writing_leaves_no_folder(tmp_path, monkeypatch):

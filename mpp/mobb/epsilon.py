@@ -41,6 +41,7 @@ class _Search:
     deadline: float | None
     workers: int | None = None
     on_point: Callable[[Result], None] | None = None
+    max_subsolves: int | None = None
     solver: Solver = field(init=False)
     found: dict[tuple[int, ...], Result] = field(default_factory=dict)
     subsolves: int = 0
@@ -51,6 +52,9 @@ class _Search:
 
     def solve(self, bounds: dict[str, int], hint) -> Result | None:
         """One lexicographic sub-solve under ``bounds``; None when no point remains."""
+        if self.max_subsolves is not None and self.subsolves >= self.max_subsolves:
+            self.proven = False
+            return None
         remaining = None
         if self.deadline is not None:
             remaining = self.deadline - time.monotonic()
@@ -117,8 +121,9 @@ def _below(value: int) -> int:
 
 
 def _range_job(instance: Instance, objectives: tuple[str, ...], low: int, high: int,
-               deadline: float | None, workers: int | None) -> tuple[list[Result], int, bool]:
-    search = _Search(instance, objectives, deadline, workers)
+               deadline: float | None, workers: int | None, max_subsolves: int | None
+               ) -> tuple[list[Result], int, bool]:
+    search = _Search(instance, objectives, deadline, workers, max_subsolves=max_subsolves)
     search.range_front(low, high)
     return list(search.found.values()), search.subsolves, search.proven
 
@@ -126,10 +131,13 @@ def _range_job(instance: Instance, objectives: tuple[str, ...], low: int, high: 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,
                 workers: int | None = None, parts: int = 2,
-                on_point: Callable[[Result], None] | None = None) -> Front:
+                on_point: Callable[[Result], None] | None = None,
+                max_subsolves: int | None = None) -> Front:
     """The Pareto front of ``instance`` on ``objectives`` (exact unless interrupted).
 
-    On a time limit or Ctrl-C the points found so far come back with ``exact=False``.
+    On a time limit, Ctrl-C or after ``max_subsolves`` CP-SAT sub-solves (a budget that,
+    unlike the clock, stops at the same point on every machine; with an executor, each
+    range of f2 has its own) the points found so far come back with ``exact=False``.
     ``on_point`` is called with each new point's `Result` (progress reporting).
     """
     objectives = tuple(objectives)
@@ -141,7 +149,7 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     precheck(instance)
     began = time.monotonic()
     deadline = None if time_limit is None else began + time_limit
-    search = _Search(instance, objectives, deadline, workers, on_point)
+    search = _Search(instance, objectives, deadline, workers, on_point, max_subsolves)
     interrupted = False
     try:
         if executor is not None and len(objectives) == 2 and parts > 1:
@@ -182,7 +190,8 @@ def _parallel(search: _Search, executor: Executor, parts: int) -> None:
     cuts = [(max(low, high - (k + 1) * step + 1) if k < parts - 1 else low, high - k * step)
             for k in range(parts) if high - k * step >= low]
     futures = [executor.submit(_range_job, search.instance, search.objectives, lo, hi,
-                               search.deadline, search.workers) for lo, hi in cuts]
+                               search.deadline, search.workers, search.max_subsolves)
+               for lo, hi in cuts]
     for future in futures:
         results, subsolves, proven = future.result()
         search.subsolves += subsolves

@@ -1,12 +1,15 @@
 """The exact front equals a brute-force front built on evaluate, on tiny instances."""
 
-import pytest
-from bruteforce import TimingLP, decisions, load
+from pathlib import Path
 
+import pytest
+from bruteforce import TimingLP, beats, decisions, load, no_worse, pareto, trade_off
+
+import mpp
 from mpp.evaluate import evaluate
-from mpp.front import nondominated
 from mpp.mobb import exact_front
 
+ROOT = Path(__file__).resolve().parents[2]
 CASES = [
     ("fixed_windows", ("distance_nm", "makespan_h")),
     ("unfixed_durations", ("fuel_kg", "makespan_h")),
@@ -15,28 +18,46 @@ CASES = [
     ("gcs_binding", ("distance_nm", "uavs")),
     ("allen_b", ("flight_time_h", "makespan_h")),
     ("mixed_loiter", ("distance_nm", "makespan_h", "fuel_kg")),
+    ("trade_off", ("distance_nm", "makespan_h")),
 ]
-REL = 1e-3  # MODEL.md: an exact front is exact up to 1e-3 relative
+LEVELS = 5
+"""Caps on the third objective, evenly from its least to its largest value on the
+trade-off of the first two, at which a 3-objective reference redoes that trade-off."""
+
+
+def timings(lp: TimingLP, objectives) -> list[dict]:
+    """Start times spanning one decision set's whole trade-off on ``objectives``
+    (`bruteforce.trade_off`; with a third objective, at `LEVELS` caps on it)."""
+    f, g, *rest = objectives
+    out = trade_off(lp, f, g)
+    if not rest or not out or rest[0] == "uavs":
+        return out
+    (h,) = rest
+    low = lp.solve_weighted({h: 1.0})
+    values = [lp.predict(h, t) for t in (*out, low)]
+    lo, hi = min(values), max(values)
+    for k in range(LEVELS):
+        cap = lo + (hi - lo) * k / (LEVELS - 1)
+        out += trade_off(lp, f, g, {h: cap + 1e-9 * max(1.0, abs(cap))})
+    return out
 
 
 def brute_front(instance, objectives):
-    """Non-dominated vectors over every decision set, each timed optimally per objective."""
+    """The Pareto front of every decision set's whole trade-off, each point evaluate's,
+    filtered by `bruteforce.pareto` (not by mpp.front, which the solver uses)."""
     vectors = []
     for decision in decisions(instance):
         lp = TimingLP(instance, decision)
-        for name in objectives:
-            solved = lp.solve(name)
-            if solved is None:
+        seen = set()
+        for starts in timings(lp, objectives):
+            key = tuple(round(v, 9) for v in starts.values())
+            if key in seen:
                 continue
-            verdict = evaluate(instance, decision.plan(solved[0]))
+            seen.add(key)
+            verdict = evaluate(instance, decision.plan(starts))
             if verdict.feasible:
                 vectors.append(tuple(verdict.objectives[n] for n in objectives))
-    return [vectors[i] for i in nondominated(vectors)]
-
-
-def no_worse(a, b):
-    """``a`` is at most ``b`` in every objective, within the tolerance."""
-    return all(x <= y + REL * max(1.0, abs(y)) for x, y in zip(a, b, strict=True))
+    return pareto(vectors)
 
 
 @pytest.mark.parametrize(("name", "objectives"), CASES)
@@ -50,10 +71,27 @@ def test_exact_front_matches_brute_force(name, objectives):
     for b in brute:
         assert any(no_worse(e, b) for e in front.points), f"missed brute-force point {b}"
     for e in front.points:
-        assert not any(no_worse(b, e) and any(
-            x < y - REL * max(1.0, abs(y)) for x, y in zip(b, e, strict=True))
-            for b in brute), f"exact point {e} is dominated by brute force"
+        assert not any(beats(b, e) for b in brute), f"exact point {e} is beaten by brute force"
     for point, plan in zip(front.points, front.plans, strict=True):
         verdict = evaluate(instance, plan)
         assert verdict.feasible
         assert point == tuple(verdict.objectives[n] for n in objectives)
+
+
+def test_subsolve_budget_stops_the_search_unproven():
+    """With fewer sub-solves than the proof needs (instance 1: three points, a fourth
+    sub-solve proves that no point remains) the front is the points found so far,
+    ``exact=False``; with exactly enough it is the whole front, proven."""
+    instance = mpp.load(ROOT / "instances" / "1.json")
+    objectives = ("distance_nm", "makespan_h")
+    full = exact_front(instance, objectives)
+    needed = full.stats["subsolves"]
+    assert full.exact and (len(full), needed) == (3, 4)
+    for budget in range(1, needed):
+        cut = exact_front(instance, objectives, max_subsolves=budget)
+        assert not cut.exact and cut.stats["subsolves"] == budget
+        assert len(cut) == budget
+        assert all(any(no_worse(e, c) and no_worse(c, e) for e in full.points)
+                   for c in cut.points)
+    proven = exact_front(instance, objectives, max_subsolves=needed)
+    assert proven.exact and len(proven) == len(full)
