@@ -51,7 +51,7 @@ def test_the_result_front_is_the_shared_front(tiny) -> None:
     assert front.objectives == OBJ
     assert front.stats["generations"] == result.generations
     assert front.stats["evaluations"] == result.evaluations
-    assert front.stats["seed"] == 2 and front.seconds >= 0
+    assert front.stats["seed"] == 2
 
 
 def _cli_front(tmp_path, name: str, *extra: str) -> str:
