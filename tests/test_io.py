@@ -409,6 +409,46 @@ def test_random_json_is_an_instance_error_or_valid(value):
         instance_from_dict(value)
 
 
+COLLECTIONS = ("uavs", "gcss", "nfzs", "tasks", "dependencies", "sensors", "task_kinds",
+               "uav_types")
+ELEMENT_KINDS = {"uavs": "UAV", "gcss": "GCS", "tasks": "task"}
+
+
+def names_an_instance_element(message: str, data) -> bool:
+    """Whether ``message`` starts by naming a part of ``data``: the instance itself, an
+    entry of one of its collections by index or key (``tasks[2]``, ``sensors.CAM``), or
+    an element by id (``UAV 'u1'``, ``tasks 'a' and 'b'``), followed by the rule."""
+    prefixes = ["instance: "]
+    if isinstance(data, dict):
+        for key in COLLECTIONS:
+            value = data.get(key)
+            if isinstance(value, list):
+                prefixes += [f"{key}[{i}]" for i in range(len(value))]
+                ids = [e.get("id") for e in value if isinstance(e, dict)]
+                ids = [i for i in ids if isinstance(i, str)]
+                if key in ELEMENT_KINDS:
+                    prefixes += [f"{ELEMENT_KINDS[key]} {i!r}: " for i in ids]
+                if key == "tasks":
+                    prefixes += [f"tasks {a!r} and {b!r}: " for a in ids for b in ids]
+            elif isinstance(value, dict):
+                prefixes += [f"{key}.{k}" for k in value]
+    return message.startswith(tuple(prefixes)) and ": " in message
+
+
+def names_a_plan_element(message: str, data) -> bool:
+    """Whether ``message`` starts by naming the plan, or a task or UAV entry of
+    ``data`` (``plan.tasks.t1``, ``plan.uavs.u2``), followed by the rule."""
+    prefixes = ["plan: "]
+    if isinstance(data, dict):
+        for key in ("tasks", "uavs"):
+            if isinstance(data.get(key), dict):
+                prefixes += [f"plan.{key}.{k}: " for k in data[key]]
+                prefixes += [f"plan.{key}.{k}.uavs.{u}: " for k, spec in data[key].items()
+                             if isinstance(spec, dict) and isinstance(spec.get("uavs"), dict)
+                             for u in spec["uavs"]]
+    return message.startswith(tuple(prefixes))
+
+
 @SETTINGS
 @given(mutated(RICH))
 def test_mutated_instance_is_an_instance_error_or_valid(data):
@@ -416,9 +456,10 @@ def test_mutated_instance_is_an_instance_error_or_valid(data):
     try:
         inst = instance_from_dict(data)
     except InstanceError as exc:
-        assert str(exc)
+        assert names_an_instance_element(str(exc), data), str(exc)
     else:
-        assert inst.tasks and inst.uavs
+        assert [t.id for t in inst.tasks] == [t["id"] for t in data["tasks"]]
+        assert [u.id for u in inst.uavs] == [u["id"] for u in data["uavs"]]
 
 
 RICH_PLAN = {
@@ -443,11 +484,21 @@ def test_mutated_plan_is_a_plan_error_or_valid(data):
     try:
         plan = plan_from_dict(data, inst)
     except PlanError as exc:
-        assert str(exc)
+        assert names_a_plan_element(str(exc), data), str(exc)
     else:
+        written = plan_to_dict(plan, inst)
+        assert plan_from_dict(json.loads(json.dumps(written)), inst) == plan
+        assert written["tasks"] == {
+            tid: {"start_h": spec["start_h"],
+                  "uavs": {u: {"sensor": a["sensor"], "profile": a["profile"]}
+                           for u, a in spec["uavs"].items()}}
+            for tid, spec in data["tasks"].items()}
+        assert [u for u, up in written["uavs"].items() if up["sequence"]] == [
+            u for u, up in data.get("uavs", {}).items() if up.get("sequence")]
+        for uid, up in written["uavs"].items():
+            assert up["sequence"] == list(data["uavs"][uid].get("sequence") or [])
         verdict = evaluate(inst, plan)
-        assert verdict.feasible == (not verdict.violations)
-        json.dumps(plan_to_dict(plan, inst))
+        assert ("objectives" in written) == (verdict.objectives is not None)
 
 
 _CACHE: dict = {}
