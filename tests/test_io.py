@@ -494,7 +494,7 @@ def test_mutated_plan_is_a_plan_error_or_valid(data):
                            for u, a in spec["uavs"].items()}}
             for tid, spec in data["tasks"].items()}
         assert [u for u, up in written["uavs"].items() if up["sequence"]] == [
-            u for u, up in data.get("uavs", {}).items() if up.get("sequence")]
+            u for u, up in (data.get("uavs") or {}).items() if up.get("sequence")]
         for uid, up in written["uavs"].items():
             assert up["sequence"] == list(data["uavs"][uid].get("sequence") or [])
         verdict = evaluate(inst, plan)
