@@ -466,9 +466,9 @@ RICH_PLAN = {
     "format": "mpp-plan/1", "instance": "tiny",
     "tasks": {"t1": {"start_h": 2, "uavs": {"u1": {"sensor": "EOIR_VIDEO", "profile": "fast"}}},
               "t2": {"start_h": 5, "uavs": {"u1": {"sensor": "EOIR_VIDEO", "profile": "fast"}}},
-              "m1": {"start_h": 9, "uavs": {"u1": {"sensor": "CAM", "profile": "economy"},
+              "m1": {"start_h": 9.25, "uavs": {"u1": {"sensor": "CAM", "profile": "economy"},
                                             "u2": {"sensor": "MPR", "profile": "eco"}}},
-              "e1": {"start_h": 1, "uavs": {"u2": {"sensor": "EOIR", "profile": "eco"}}}},
+              "e1": {"start_h": 1.125, "uavs": {"u2": {"sensor": "EOIR", "profile": "eco"}}}},
     "uavs": {"u1": {"gcs": "g1", "sequence": ["t1", "t2", "m1"], "return_profile": "economy"},
              "u2": {"gcs": "g2", "sequence": ["e1", "m1"], "return_profile": "eco"}},
 }
