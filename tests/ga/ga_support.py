@@ -1,10 +1,16 @@
-"""Helpers of the GA tests: the fixture instances and plans, the repository's instances."""
+"""Helpers of the GA tests: the fixture instances and plans, the repository's instances,
+and a hypothesis strategy for chromosomes."""
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Sequence
 from pathlib import Path
 
+from hypothesis import strategies as st
+
 import mpp
+from mpp.ga.encoding import Chromosome, GeneSpace
 from mpp.io import instance_from_dict
 from mpp.model import Instance, Plan
 
@@ -41,3 +47,48 @@ def shift_instance(window: tuple[float, float] = (10.0, 11.0), *,
         ],
         "dependencies": [{"type": "before", "a": "X", "b": "Y"}] if before else [],
     })
+
+
+KEEP_MOST = st.sampled_from((False, False, False, False, True))
+"""Whether `chromosomes` redraws one gene of its ``base``: one time in five, shrinking
+to keeping it."""
+
+
+@st.composite
+def chromosomes(draw, space: GeneSpace, base: Chromosome | None = None) -> Chromosome:
+    """A valid chromosome of ``space``, drawn gene by gene so that a failure shrinks.
+
+    Without ``base`` every gene is any valid value: the UAVs of each task (a combination
+    of its capable UAVs), a permutation for the order, each profile, sensor, GCS and
+    return profile. With ``base``, each task's genes and each UAV's genes are kept or
+    redrawn (`KEEP_MOST`) and the order gets up to two insert moves: chromosomes near
+    ``base``, shrinking to it.
+    """
+    def redraw() -> bool:
+        return base is None or draw(KEEP_MOST)
+
+    def pick(options: Sequence):
+        return draw(st.sampled_from(options))
+
+    ch = base.copy() if base is not None else Chromosome(
+        [()] * space.n_tasks, [], [0] * space.n_uavs, [()] * space.n_tasks,
+        [()] * space.n_tasks, [""] * space.n_uavs)
+    for t in range(space.n_tasks):
+        if redraw():
+            ch.uavs[t] = crew = pick(list(itertools.combinations(space.capable[t],
+                                                                 space.required[t])))
+            ch.profiles[t] = tuple(pick(space.profiles[u]) for u in crew)
+            ch.sensors[t] = tuple(pick(space.sensors[t][u]) for u in crew)
+    if base is None:
+        ch.order = list(draw(st.permutations(range(space.n_tasks))))
+    else:
+        n = space.n_tasks
+        for i, j in draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)),
+                                  max_size=2)):
+            ch.order.insert(i, ch.order.pop(j))
+    for u in range(space.n_uavs):
+        if redraw():
+            ch.gcs[u] = pick(space.gcss[u])
+        if redraw():
+            ch.returns[u] = pick(space.profiles[u])
+    return ch

@@ -5,13 +5,12 @@ from __future__ import annotations
 import random
 
 import pytest
-from ga_support import load_pair, repository_pairs, shift_instance
-from hypothesis import given, settings
+from ga_support import chromosomes, load_pair, repository_pairs, shift_instance
+from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
 import mpp
 from mpp.evaluate import evaluate
-from mpp.ga import operators as op
 from mpp.ga.decode import Decoder
 from mpp.ga.encoding import GeneSpace
 from mpp.geo import geodesic_nm
@@ -127,33 +126,29 @@ def test_contradictory_sequences_are_unschedulable(shift) -> None:
     assert {v.rule for v in evaluate(inst, decoded.plan).violations} & TIMING_RULES
 
 
-def _perturbed_allen(seed: int):
-    """The allen plan's chromosome after a random mutation: schedulable or not."""
-    rng = random.Random(seed)
-    ch = ALLEN_SPACE.encode(ALLEN[1])
-    op.mut_chromosome(ch, ALLEN_SPACE, rng, rng.choice([0.0, 0.1, 0.3]))
-    return ch
+ALLEN_BASE = ALLEN_SPACE.encode(ALLEN[1])
+NEAR_ALLEN = chromosomes(ALLEN_SPACE, ALLEN_BASE)
+"""Chromosomes near the allen plan's, schedulable or not."""
 
 
 @settings(max_examples=80, deadline=None)
-@given(seed=st.integers(0, 2**32), shifted=st.booleans())
-def test_scheduled_exactly_when_timing_rules_hold(seed: int, shifted: bool) -> None:
+@given(ch=NEAR_ALLEN, shifted=st.booleans())
+def test_scheduled_exactly_when_timing_rules_hold(ch, shifted: bool) -> None:
     """The temporal network has a solution iff evaluate finds no violation of rules 1, 4
     and 5 (fixed starts, loiter, Allen relations) in the decoded plan."""
-    decoded = Decoder(ALLEN_SPACE, right_shift=shifted)(_perturbed_allen(seed))
+    decoded = Decoder(ALLEN_SPACE, right_shift=shifted)(ch)
     rules = {v.rule for v in evaluate(ALLEN[0], decoded.plan).violations}
+    event("scheduled" if decoded.scheduled else "unschedulable")
     assert decoded.scheduled == (not rules & TIMING_RULES)
 
 
 @settings(max_examples=60, deadline=None)
-@given(seed=st.integers(0, 2**32))
-def test_right_shift_never_delays_returns_or_lengthens_flights(seed: int) -> None:
+@given(ch=NEAR_ALLEN)
+def test_right_shift_never_delays_returns_or_lengthens_flights(ch) -> None:
     """Against the earliest schedule, the right shift keeps every return time and does
-    not lengthen any UAV's flight."""
-    ch = _perturbed_allen(seed)
+    not lengthen any UAV's flight (unschedulable chromosomes are not examples)."""
     late = Decoder(ALLEN_SPACE)(ch)
-    if not late.scheduled:
-        return
+    assume(late.scheduled)
     early = Decoder(ALLEN_SPACE, right_shift=False)(ch)
     v_late, v_early = (evaluate(ALLEN[0], d.plan) for d in (late, early))
     for uid, line in v_late.timelines.items():

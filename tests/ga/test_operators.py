@@ -5,7 +5,7 @@ from __future__ import annotations
 import random
 
 import pytest
-from ga_support import load_pair
+from ga_support import chromosomes, load_pair
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -40,35 +40,38 @@ class Scripted(random.Random):
         return self.samples.pop(0)
 
 
+RNGS = st.randoms(use_true_random=False)
+"""Generators whose draws hypothesis controls, so that a failing example shrinks."""
+
+
 @settings(max_examples=80, deadline=None)
-@given(name=st.sampled_from(sorted(SPACES)), seed=st.integers(0, 2**32),
-       index=st.integers(0, len(CROSSOVERS) - 1))
-def test_crossovers_keep_children_valid(name: str, seed: int, index: int) -> None:
+@given(data=st.data(), name=st.sampled_from(sorted(SPACES)),
+       index=st.integers(0, len(CROSSOVERS) - 1), rng=RNGS)
+def test_crossovers_keep_children_valid(data, name: str, index: int, rng) -> None:
     """Every crossover turns two valid parents into two valid children."""
-    space, rng = SPACES[name], random.Random(seed)
-    a, b = space.random(rng), space.random(rng)
+    space = SPACES[name]
+    a, b = data.draw(chromosomes(space)), data.draw(chromosomes(space))
     c, d = CROSSOVERS[index](a.copy(), b.copy(), rng)
     assert space.problems(c) == [] and space.problems(d) == []
 
 
 @settings(max_examples=80, deadline=None)
-@given(name=st.sampled_from(sorted(SPACES)), seed=st.integers(0, 2**32),
-       which=st.sampled_from(sorted(MUTATIONS)))
-def test_mutations_keep_chromosomes_valid(name: str, seed: int, which: str) -> None:
+@given(data=st.data(), name=st.sampled_from(sorted(SPACES)),
+       which=st.sampled_from(sorted(MUTATIONS)), rng=RNGS)
+def test_mutations_keep_chromosomes_valid(data, name: str, which: str, rng) -> None:
     """Every mutation, at high rates, leaves a valid chromosome."""
-    space, rng = SPACES[name], random.Random(seed)
-    ch = space.random(rng)
+    space = SPACES[name]
+    ch = data.draw(chromosomes(space))
     (out,) = MUTATIONS[which](ch, space, rng)
     assert out is ch and space.problems(ch) == []
 
 
 @settings(max_examples=50, deadline=None)
-@given(seed=st.integers(0, 2**32))
-def test_task_crossover_moves_task_genes_together(seed: int) -> None:
+@given(a=chromosomes(SPACES["allen"]), b=chromosomes(SPACES["allen"]), rng=RNGS)
+def test_task_crossover_moves_task_genes_together(a: Chromosome, b: Chromosome, rng) -> None:
     """Parts 1, 4 and 5 are cut at the same points: each task's UAVs, profiles and
     sensors come from one parent, and the two children share out the parents' genes."""
-    space, rng = SPACES["allen"], random.Random(seed)
-    a, b = space.random(rng), space.random(rng)
+    space = SPACES["allen"]
     c, d = op.cx_two_point_tasks(a.copy(), b.copy(), rng)
 
     def triple(ch: Chromosome, t: int) -> tuple:
@@ -129,3 +132,151 @@ def test_swap_uavs_exchanges_the_roles_of_two_uavs() -> None:
                 assert new == old ^ {0, 1}
             else:
                 assert new == old
+
+
+# ---------------------------------------------------------------- what each operator changes
+
+ALLEN = SPACES["allen"]
+SEEDS = range(300)
+SHARE_TOLERANCE = 0.04
+"""Measured against predicted shares over `SEEDS` draws: several standard deviations."""
+
+
+def task_genes(ch: Chromosome, t: int) -> tuple:
+    """Task t's genes in parts 1, 4 and 5."""
+    return ch.uavs[t], ch.profiles[t], ch.sensors[t]
+
+
+def unchanged_chance(space: GeneSpace, ch: Chromosome, t: int) -> float:
+    """The chance that `op.mut_uniform_tasks` redraws task t's genes as they were: the
+    slot drawn keeps its UAV (one of the capable UAVs not in the other slots), then its
+    profile and its sensor."""
+    pool = len(space.capable[t]) - space.required[t] + 1
+    return sum(1 / pool / len(space.profiles[u]) / len(space.sensors[t][u])
+               for u in ch.uavs[t]) / len(ch.uavs[t])
+
+
+def test_uniform_task_mutation_redraws_one_slot_of_every_task_at_rate_one() -> None:
+    """At rate 1 every task has one UAV slot redrawn: the share of tasks whose genes
+    change is the one the gene space predicts, at most one (UAV, profile, sensor) of a
+    task is new, and the order and the UAV parts stay. At rate 0 nothing changes."""
+    changed = expected = total = 0.0
+    for seed in SEEDS:
+        rng = random.Random(seed)
+        ch = ALLEN.random(rng)
+        before = ch.copy()
+        op.mut_uniform_tasks(ch, ALLEN, rng, 0.0)
+        assert ch.key() == before.key()
+        op.mut_uniform_tasks(ch, ALLEN, rng, 1.0)
+        assert (ch.order, ch.gcs, ch.returns) == (before.order, before.gcs, before.returns)
+        for t in range(ALLEN.n_tasks):
+            new = set(zip(*task_genes(ch, t), strict=True))
+            assert len(new - set(zip(*task_genes(before, t), strict=True))) <= 1
+            changed += task_genes(ch, t) != task_genes(before, t)
+            expected += 1 - unchanged_chance(ALLEN, before, t)
+            total += 1
+    assert abs(changed / total - expected / total) < SHARE_TOLERANCE
+    assert changed / total > 0.5
+
+
+def test_insert_mutation_moves_one_task() -> None:
+    """Insert mutation moves one value of the order (the rest keep their relative
+    order), changing the order unless the value lands where it was: 1 - 1/n of the
+    time; the other parts stay."""
+    n, changed = ALLEN.n_tasks, 0
+    for seed in SEEDS:
+        rng = random.Random(seed)
+        ch = ALLEN.random(rng)
+        before = ch.copy()
+        op.mut_insert_order(ch, rng)
+        assert ch.key()[:1] + ch.key()[2:] == before.key()[:1] + before.key()[2:]
+        assert any([v for v in ch.order if v != moved] == [v for v in before.order if v != moved]
+                   for moved in range(n))
+        changed += ch.order != before.order
+    assert abs(changed / len(SEEDS) - (1 - 1 / n)) < SHARE_TOLERANCE
+
+
+def test_uniform_uav_mutation_redraws_gcs_and_return_at_rate_one() -> None:
+    """At rate 1 each UAV's GCS and return profile are redrawn among its valid values:
+    the shares that change are 1 - 1/(number of values); the task parts stay."""
+    gcs = returns = gcs_expected = returns_expected = 0.0
+    for seed in SEEDS:
+        rng = random.Random(seed)
+        ch = ALLEN.random(rng)
+        before = ch.copy()
+        op.mut_uniform_uavs(ch, ALLEN, rng, 1.0)
+        assert ch.key()[:2] + ch.key()[3:5] == before.key()[:2] + before.key()[3:5]
+        for u in range(ALLEN.n_uavs):
+            gcs += ch.gcs[u] != before.gcs[u]
+            returns += ch.returns[u] != before.returns[u]
+            gcs_expected += 1 - 1 / len(ALLEN.gcss[u])
+            returns_expected += 1 - 1 / len(ALLEN.profiles[u])
+    total = len(SEEDS) * ALLEN.n_uavs
+    assert abs(gcs - gcs_expected) / total < SHARE_TOLERANCE
+    assert abs(returns - returns_expected) / total < SHARE_TOLERANCE
+    assert gcs > 0 and returns > 0
+
+
+def marked(tag: str, n_tasks: int, n_uavs: int) -> Chromosome:
+    """A chromosome whose every gene carries ``tag``, to see which parent a child's
+    gene comes from (the two-point crossovers do not look at the values)."""
+    return Chromosome([(tag,)] * n_tasks, list(range(n_tasks)), [tag] * n_uavs,
+                      [(tag,)] * n_tasks, [(tag,)] * n_tasks, [tag] * n_uavs)
+
+
+@pytest.mark.parametrize(("crossover", "parts", "size"), [
+    (op.cx_two_point_tasks, ("uavs", "profiles", "sensors"), 11),
+    (op.cx_two_point_uavs, ("gcs", "returns"), 5),
+])
+def test_two_point_crossover_exchanges_one_block(crossover, parts, size) -> None:
+    """A two-point crossover exchanges one non-empty block of positions, the same in
+    each of its parts and in both children, and nothing else; with the two cut points
+    uniform among 1..n the block covers (n + 1) / (3n) of the positions on average."""
+    exchanged = 0
+    for seed in SEEDS:
+        a, b = marked("a", 11, 5), marked("b", 11, 5)
+        c, d = crossover(a, b, random.Random(seed))
+        blocks = {tuple(i for i, g in enumerate(getattr(c, part)) if "b" in g)
+                  for part in parts}
+        (block,) = blocks
+        assert block and block == tuple(range(block[0], block[-1] + 1))
+        for part in parts:
+            assert [i for i, g in enumerate(getattr(d, part)) if "a" in g] == list(block)
+        untouched = {"uavs", "profiles", "sensors", "gcs", "returns"} - set(parts)
+        assert all(all("a" in g for g in getattr(c, part)) for part in untouched)
+        exchanged += len(block)
+    assert abs(exchanged / (len(SEEDS) * size) - (size + 1) / (3 * size)) < SHARE_TOLERANCE
+
+
+def test_pmx_changes_the_order_and_only_the_order() -> None:
+    """PMX of two different random orders changes the children's orders (nearly
+    always) and leaves the other parts alone."""
+    changed = 0
+    for seed in SEEDS:
+        rng = random.Random(seed)
+        a, b = ALLEN.random(rng), ALLEN.random(rng)
+        c, d = op.cx_pmx_order(a.copy(), b.copy(), rng)
+        assert c.key()[:1] + c.key()[2:] == a.key()[:1] + a.key()[2:]
+        assert d.key()[:1] + d.key()[2:] == b.key()[:1] + b.key()[2:]
+        changed += (c.order != a.order) + (d.order != b.order)
+    assert changed / (2 * len(SEEDS)) > 0.9
+
+
+def test_paper_operators_change_every_part() -> None:
+    """The paper's crossover and mutation (at rate 1) each change all six parts over
+    many draws; the mutation at rate 0 changes only the order (its one insert move)."""
+    parts = ("uavs", "order", "gcs", "profiles", "sensors", "returns")
+    crossed, mutated = dict.fromkeys(parts, 0), dict.fromkeys(parts, 0)
+    for seed in SEEDS:
+        rng = random.Random(seed)
+        a, b = ALLEN.random(rng), ALLEN.random(rng)
+        c, _ = op.cx_chromosome(a.copy(), b.copy(), rng)
+        m = a.copy()
+        op.mut_chromosome(m, ALLEN, rng, 1.0)
+        still = a.copy()
+        op.mut_chromosome(still, ALLEN, rng, 0.0)
+        assert still.key()[:1] + still.key()[2:] == a.key()[:1] + a.key()[2:]
+        for part in parts:
+            crossed[part] += getattr(c, part) != getattr(a, part)
+            mutated[part] += getattr(m, part) != getattr(a, part)
+    assert all(crossed.values()) and all(mutated.values()), (crossed, mutated)
