@@ -5,7 +5,7 @@ from __future__ import annotations
 import random
 
 import pytest
-from ga_support import load_pair
+from ga_support import chromosomes, load_pair
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -19,17 +19,35 @@ SPACES = {name: GeneSpace.from_instance(inst) for name, (inst, _) in PAIRS.items
 
 
 @settings(max_examples=60, deadline=None)
-@given(name=st.sampled_from(sorted(SPACES)), seed=st.integers(0, 2**32))
-def test_random_chromosomes_are_valid(name: str, seed: int) -> None:
+@given(name=st.sampled_from(sorted(SPACES)), rng=st.randoms(use_true_random=False))
+def test_random_chromosomes_are_valid(name: str, rng: random.Random) -> None:
     """A random chromosome lies in the gene space (sizes, distinct UAVs, valid sensors)."""
     space = SPACES[name]
-    ch = space.random(random.Random(seed))
+    ch = space.random(rng)
     assert space.problems(ch) == []
     inst = space.instance
     for t, task in enumerate(inst.tasks):
         assert len(set(ch.uavs[t])) == task.uavs_required
         for u, s in zip(ch.uavs[t], ch.sensors[t], strict=True):
             assert s in inst.uavs[u].sensors and s in inst.task_kinds[task.kind].sensors
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data(), name=st.sampled_from(sorted(SPACES)))
+def test_decoded_plans_encode_back_to_their_choices(data, name: str) -> None:
+    """Any valid chromosome decodes to a plan whose encoding has the same UAVs,
+    profiles and sensors per task, and the same GCS and return profile per flying UAV."""
+    from mpp.ga.decode import Decoder
+
+    space = SPACES[name]
+    ch = data.draw(chromosomes(space))
+    assert space.problems(ch) == []
+    plan = Decoder(space)(ch).plan
+    again = space.encode(plan)
+    assert (again.uavs, again.profiles, again.sensors) == (ch.uavs, ch.profiles, ch.sensors)
+    for uid, up in plan.uavs.items():
+        u = space.instance.uav_index[uid]
+        assert up.sequence and (again.gcs[u], again.returns[u]) == (ch.gcs[u], ch.returns[u])
 
 
 def test_problems_reports_broken_chromosomes() -> None:
