@@ -5,11 +5,12 @@ from __future__ import annotations
 import json
 
 import pytest
+import shapely
 
 from mpp.errors import PlanError
 from mpp.evaluate import evaluate
 from mpp.export import plan_to_geojson
-from mpp.export.geojson import _signed_area
+from mpp.io import instance_from_dict, plan_from_dict
 from mpp.model import FrozenMap, Plan, TaskPlan
 
 
@@ -52,16 +53,75 @@ def test_lon_lat_order(five):
     assert base["geometry"]["coordinates"] == [1.167, 41.147]
 
 
-def test_rings_closed_and_counter_clockwise(five):
-    """Every polygon ring is closed, and its exterior runs counter-clockwise."""
-    collection = plan_to_geojson(*five)
-    polygons = [f["geometry"] for f in collection["features"]
-                if f["geometry"]["type"] == "Polygon"]
+AROUND = {
+    "format": "mpp-instance/1", "name": "around",
+    "description": "One URAV flies round a clockwise NFZ to an escort line, then to a "
+                   "clockwise MON square and home under the NFZ.",
+    "uavs": [{"id": "R1", "type": "URAV", "base": [0.0, 0.0], "fuel_kg": 500}],
+    "gcss": [{"id": "G1", "position": [1.5, 0.5], "max_uavs": 1, "types": ["URAV"],
+              "coverage_nm": 300}],
+    "nfzs": [{"id": "Z1", "polygon": [[0.9, -0.5], [0.9, 0.2], [1.1, 0.2], [1.1, -0.5]]}],
+    "tasks": [
+        {"id": "E1", "kind": "ES", "duration_h": 1.0, "geometry": {
+            "type": "LineString", "coordinates": [[2.0, 0.0], [2.0, 1.0], [3.0, 1.0]]}},
+        {"id": "M1", "kind": "MON", "duration_h": 0.5, "geometry": {
+            "type": "Polygon",
+            "coordinates": [[[2.5, -0.9], [2.5, -0.7], [2.7, -0.7], [2.7, -0.9]]]}},
+    ],
+}
+AROUND_PLAN = {
+    "tasks": {"E1": {"start_h": 2.0, "uavs": {"R1": {"sensor": "EOIR_THERMAL",
+                                                     "profile": "fast"}}},
+              "M1": {"start_h": 5.0, "uavs": {"R1": {"sensor": "EOIR_VIDEO",
+                                                     "profile": "fast"}}}},
+    "uavs": {"R1": {"gcs": "G1", "sequence": ["E1", "M1"], "return_profile": "fast"}},
+}
+AROUND_ROUTE = [
+    [0.0, 0.0], [0.9, 0.2], [1.1, 0.2],  # over Z1 (0.2 above the direct line, 0.5 below)
+    [2.0, 0.0], [2.0, 1.0], [3.0, 1.0],  # along the escort line, entry to exit
+    [2.6, -0.8],                         # M1's centroid
+    [0.9, -0.5],                         # under Z1: the line from the centroid passes
+    [0.0, 0.0],                          # below (1.1, -0.5) (y = -0.535 there)
+]
+"""The route of AROUND_PLAN, vertex by vertex, worked out by hand."""
+
+
+@pytest.fixture(scope="module")
+def around():
+    instance = instance_from_dict(AROUND)
+    return instance, plan_from_dict(AROUND_PLAN, instance)
+
+
+def test_route_vertices_around_an_nfz_and_along_an_escort(around):
+    """The route is base, Z1's upper corners, the escort line's three vertices, the MON
+    centroid, Z1's lower west corner, base: the whole vertex list known by hand."""
+    collection = plan_to_geojson(*around)
+    assert collection["feasible"] is True
+    (route,) = by_role(collection, "route")
+    coords = route["geometry"]["coordinates"]
+    assert len(coords) == len(AROUND_ROUTE)
+    for got, want in zip(coords, AROUND_ROUTE, strict=True):
+        assert got == pytest.approx(want, abs=1e-12)
+
+
+@pytest.mark.parametrize("which", ["around", "five"])
+def test_rings_closed_and_counter_clockwise(which, request):
+    """Every polygon ring is closed and its exterior runs counter-clockwise (shapely's
+    is_ccw), also for rings given clockwise (AROUND's NFZ and MON square), and it has
+    the vertices it was given."""
+    instance, plan = request.getfixturevalue(which)
+    collection = plan_to_geojson(instance, plan)
+    polygons = [f for f in collection["features"] if f["geometry"]["type"] == "Polygon"]
     assert polygons
-    for poly in polygons:
-        (ring,) = poly["coordinates"]
+    given = {z.id: z.polygon for z in instance.nfzs} | {
+        t.id: t.coordinates for t in instance.tasks if t.geometry_type == "Polygon"}
+    for feature in polygons:
+        (ring,) = feature["geometry"]["coordinates"]
         assert ring[0] == ring[-1] and len(ring) >= 4
-        assert _signed_area([tuple(p) for p in ring[:-1]]) > 0
+        assert shapely.LinearRing(ring).is_ccw
+        assert {tuple(p) for p in ring} == set(given[feature["properties"]["id"]])
+    if which == "around":
+        assert not any(shapely.LinearRing(r).is_ccw for r in given.values())
 
 
 def test_route_properties_match_evaluation(five):
