@@ -32,12 +32,53 @@ def starts(plan) -> dict[str, float]:
     return {t: tp.start_h for t, tp in plan.tasks.items()}
 
 
+def unfixed_tiny():
+    """tiny with t1 unfixed (1 h) before the fixed t2 (5-6 h); u1 flies to t2 fast."""
+    data = tiny_dict()
+    del data["tasks"][0]["window"]
+    data["tasks"][0]["duration_h"] = 1.0
+    inst = instance_from_dict(data)
+    plan = tiny_plan()
+    plan["tasks"]["t2"]["uavs"]["u1"]["profile"] = "fast"
+    return inst, plan_from_dict(plan, inst)
+
+
+ONE = NM_PER_EQUATOR_DEGREE / 80
+"""Hours of a 1-degree equator leg at the URAV's economy 80 kt."""
+
+
 def test_leg_hours_by_hand():
-    """tiny: 1 degree to t1, 1 degree to t2, 2 degrees home, at 80 kt (URAV economy)."""
-    inst = instance_from_dict(tiny_dict())
-    hours = leg_hours(inst, plan_from_dict(tiny_plan(), inst), "u1")
-    one = NM_PER_EQUATOR_DEGREE / 80
-    assert hours == pytest.approx([one, one, 2 * one], rel=1e-9)
+    """1 degree to t1 (economy), 1 degree to t2 (fast, 120 kt), 2 degrees home
+    (economy)."""
+    inst, plan = unfixed_tiny()
+    assert leg_hours(inst, plan, "u1") == pytest.approx([ONE, ONE * 80 / 120, 2 * ONE],
+                                                        rel=1e-9)
+
+
+def test_retime_on_the_equator_by_hand():
+    """t1 starts when u1 gets there (1 degree at 80 kt). Capping u1's flight at 6 h
+    (t2's end, 6 h, plus the way home, minus the take-off s1 - ONE) delays t1 to
+    3 ONE; a cap below 6 + 3 ONE minus t1's latest start (t2's start less t1's hour and
+    the fast leg) leaves no timing."""
+    inst, plan = unfixed_tiny()
+    assert starts(retime(inst, plan)) == pytest.approx({"t1": ONE, "t2": 5.0})
+    capped = retime(inst, plan, max_flight_h={"u1": 6.0})
+    assert starts(capped) == pytest.approx({"t1": 3 * ONE, "t2": 5.0})
+    latest_t1 = 5.0 - 1.0 - ONE * 80 / 120
+    assert retime(inst, plan, max_flight_h={"u1": 6 + 3 * ONE - latest_t1 - 0.01}) is None
+
+
+def test_retime_adds_the_leg_between_tasks():
+    """With t2 unfixed too, it starts at t1's end plus the fast 1-degree leg."""
+    data = tiny_dict()
+    for task in data["tasks"]:
+        del task["window"]
+        task["duration_h"] = 1.0
+    inst = instance_from_dict(data)
+    plan = tiny_plan()
+    plan["tasks"]["t2"]["uavs"]["u1"]["profile"] = "fast"
+    early = retime(inst, plan_from_dict(plan, inst))
+    assert starts(early) == pytest.approx({"t1": ONE, "t2": ONE + 1 + ONE * 80 / 120})
 
 
 A, B = 0, 1
@@ -91,3 +132,11 @@ def test_best_times_trade_distance_against_makespan():
     assert f["distance_nm"] - m["distance_nm"] == pytest.approx(1.0, abs=1e-6)
     assert best_times(TRADE, TRADE_PLAN, ["distance_nm"],
                       limits={"makespan_h": EARLIEST_MAKESPAN - 0.01}) is None
+
+
+def test_best_times_under_a_distance_limit():
+    """Makespan first with the distance at most 1.5 NM below its value at u = 0: the
+    MALE's loiter must shrink by 1.5 NM / 100 kt, so u starts at 0.015 h."""
+    base = evaluate(TRADE, TRADE_PLAN).objectives["distance_nm"]
+    plan = best_times(TRADE, TRADE_PLAN, ["makespan_h"], limits={"distance_nm": base - 1.5})
+    assert starts(plan) == pytest.approx({"u": 0.015, "f": 0.53, "b": 0.515}, abs=1e-7)
