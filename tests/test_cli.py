@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
+from bruteforce import instance_dict
 from foundation_support import DATA, tiny_dict, tiny_plan
 
 from mpp.cli import main
 from mpp.io import write_json
+
+INSTANCES = Path(__file__).resolve().parents[1] / "instances"
 
 
 @pytest.fixture
@@ -117,3 +121,89 @@ def test_usage_error_exits_2(capsys):
         main(["evaluate", "only-one.json"])
     assert info.value.code == 2
     one_line_error(capsys.readouterr().err)
+
+
+# ------------------------------------------------------------- optimize -o, --bound; front --repair
+
+@pytest.fixture
+def trade(tmp_path) -> str:
+    """The trade-off instance of tests/bruteforce.py (distance against makespan, by the
+    start of u) written to a file."""
+    path = tmp_path / "trade.json"
+    write_json(path, instance_dict("trade_off"))
+    return str(path)
+
+
+def optimize_to(instance: str, out: Path, *args: str) -> dict:
+    """Run ``mpp optimize ... -o out`` (exit 0) and return the written plan's objectives."""
+    assert main(["optimize", instance, *args, "-o", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["format"] == "mpp-plan/1" and data["instance"] == "trade_off"
+    return data["objectives"]
+
+
+def test_optimize_writes_the_plan_and_keeps_an_existing_file(trade, tmp_path, capsys):
+    """-o writes the optimal plan (it evaluates feasible with the printed objectives);
+    an existing file is kept without --force (exit 2) and replaced with it."""
+    out = tmp_path / "best.json"
+    best = optimize_to(trade, out, "--objective", "makespan_h", "--objective", "distance_nm")
+    assert f"plan written to {out}" in capsys.readouterr().out
+    assert main(["evaluate", trade, str(out), "--json"]) == 0
+    verdict = json.loads(capsys.readouterr().out)
+    assert verdict["objectives"] == pytest.approx(best)
+    before = out.read_text()
+    assert main(["optimize", trade, "--objective", "distance_nm", "-o", str(out)]) == 2
+    one_line_error(capsys.readouterr().err)
+    assert out.read_text() == before
+    shortest = optimize_to(trade, out, "--objective", "distance_nm", "--force")
+    assert shortest["distance_nm"] < best["distance_nm"] - 2.9  # 3 NM less loiter
+
+
+def test_optimize_bound_moves_along_the_trade_off(trade, tmp_path, capsys):
+    """Bounding the distance 1.5 NM below its value at the least makespan forces the
+    MALE to loiter 1.5 NM / 100 kt = 0.015 h less, so the makespan grows by 0.015 h (on
+    the CP-SAT 1e-5 h grid); an impossible bound exits 1; a malformed one exits 2."""
+    fastest = optimize_to(trade, tmp_path / "a.json",
+                          "--objective", "makespan_h", "--objective", "distance_nm")
+    bound = fastest["distance_nm"] - 1.5
+    bounded = optimize_to(trade, tmp_path / "b.json", "--objective", "makespan_h",
+                          "--bound", f"distance_nm={bound}")
+    assert bounded["distance_nm"] <= bound + 1e-6
+    assert bounded["makespan_h"] == pytest.approx(fastest["makespan_h"] + 0.015, abs=1e-4)
+    capsys.readouterr()
+    assert main(["optimize", trade, "--objective", "makespan_h",
+                 "--bound", "distance_nm=1"]) == 1
+    assert "no plan satisfies the bounds" in capsys.readouterr().out
+    assert main(["optimize", trade, "--objective", "makespan_h", "--bound", "range=5"]) == 2
+    one_line_error(capsys.readouterr().err)
+
+
+def test_front_repair_runs_the_ga_with_the_cp_oracle(tmp_path, monkeypatch, capsys):
+    """--repair builds the completion oracle for the first objective and the GA calls
+    it; the front file records it and holds feasible plans."""
+    import mpp.cp.complete
+    from mpp.evaluate import evaluate
+    from mpp.io import load_front, load_instance
+
+    real, calls, made_for = mpp.cp.complete.repair_oracle, [], []
+
+    def counting(instance, objective="distance_nm", *args, **kwargs):
+        made_for.append(objective)
+        oracle = real(instance, objective, *args, **kwargs)
+
+        def repair(inst, plan):
+            calls.append(plan)
+            return oracle(inst, plan)
+        return repair
+
+    monkeypatch.setattr(mpp.cp.complete, "repair_oracle", counting)
+    path = str(INSTANCES / "3.json")
+    out = tmp_path / "front.json"
+    assert main(["front", path, "--objectives", "fuel_kg,makespan_h", "--method", "ga",
+                 "--repair", "--seed", "1", "--population", "12", "--generations", "2",
+                 "-o", str(out)]) == 0
+    assert made_for == ["fuel_kg"] and calls
+    instance = load_instance(path)
+    front = load_front(out, instance)
+    assert front.stats["repair"] is True and len(front) > 0
+    assert all(evaluate(instance, p).feasible for p in front.plans)
