@@ -29,6 +29,7 @@ EARLIEST_MAKESPAN = 0.5 + 2.0 + URAV_RETURN_H
 
 
 def starts(plan) -> dict[str, float]:
+    """The plan's start time of each task."""
     return {t: tp.start_h for t, tp in plan.tasks.items()}
 
 

@@ -88,6 +88,7 @@ AROUND_ROUTE = [
 
 @pytest.fixture(scope="module")
 def around():
+    """The AROUND mission and its plan."""
     instance = instance_from_dict(AROUND)
     return instance, plan_from_dict(AROUND_PLAN, instance)
 
