@@ -444,22 +444,17 @@ def _relation_possible(relation: str, ta: Task, tb: Task) -> bool:
 
 def _check_nfzs(instance: Instance) -> None:
     """No base, GCS or task point may lie inside a no-fly zone."""
+    owners = [f"UAV {u.id!r}: its base" for u in instance.uavs]
+    owners += [f"GCS {g.id!r}: its position" for g in instance.gcss]
+    points = [u.base for u in instance.uavs] + [g.position for g in instance.gcss]
+    for t in instance.tasks:
+        owners += [f"task {t.id!r}: its geometry"] * len(t.checked_points)
+        points += t.checked_points
+    geoms = shapely.points(np.array(points, dtype=float).reshape(-1, 2))
     for zone in instance.nfzs:
-        poly = shapely.Polygon(zone.polygon)
-        shapely.prepare(poly)
-
-        def inside(p: Point, poly: shapely.Polygon = poly) -> bool:
-            return bool(poly.contains(shapely.Point(p)))
-
-        for u in instance.uavs:
-            if inside(u.base):
-                raise InstanceError(f"UAV {u.id!r}: its base lies inside NFZ {zone.id!r}")
-        for g in instance.gcss:
-            if inside(g.position):
-                raise InstanceError(f"GCS {g.id!r}: its position lies inside NFZ {zone.id!r}")
-        for t in instance.tasks:
-            if any(inside(p) for p in t.checked_points):
-                raise InstanceError(f"task {t.id!r}: its geometry lies inside NFZ {zone.id!r}")
+        inside = np.flatnonzero(shapely.contains(shapely.Polygon(zone.polygon), geoms))
+        if len(inside):
+            raise InstanceError(f"{owners[inside[0]]} lies inside NFZ {zone.id!r}")
 
 
 def _check_reachability(instance: Instance) -> None:
