@@ -200,3 +200,24 @@ def test_no_nfz_gives_straight_legs():
     shortest = ShortestPaths.build(points, Obstacles([]))
     assert shortest.path(0, 2) == ((0.0, 0.0), (0.0, 1.0))
     assert shortest.length_nm[0, 1] == pytest.approx(geodesic_nm((0, 0), (1, 0)), rel=1e-12)
+
+
+ROUND = [(round(math.cos(2 * math.pi * k / 16), 6), round(math.sin(2 * math.pi * k / 16), 6))
+         for k in range(16)]
+"""A 16-gon around (0, 0): a path between opposite sides hugs about half of it."""
+
+
+@pytest.mark.parametrize(("ring", "points", "size"), [
+    (NOTCH, ((1.5, 2.0), (1.5, -1.0)), 5),
+    (ROUND, ((-1.02, 0.0), (1.02, 0.0)), 9),  # longer than 1 + log2(16): needs doubling
+])
+def test_all_within_fails_on_each_vertex_of_a_long_chain(ring, points, size):
+    """Failing any one vertex of a long chain fails the leg; failing an unused one not."""
+    shortest = ShortestPaths.build(points, Obstacles([ring]))
+    path = shortest.path(0, 1)
+    assert len(path) == size
+    point_ok = np.ones((1, 2), dtype=bool)
+    for k, v in enumerate(shortest.vertices):
+        vertex_ok = np.ones((1, len(shortest.vertices)), dtype=bool)
+        vertex_ok[0, k] = False
+        assert bool(shortest.all_within(point_ok, vertex_ok)[0, 0, 1]) == (v not in path)
