@@ -2,7 +2,7 @@
 
 Exporters and plots share this reading of a plan, so a route drawn on a map, written to
 GeoJSON or uploaded to QGroundControl follows the same vertices: the path vertices of
-each leg (`mpp.geo.Geometry.paths`), then, at a LineString task, its vertices from entry
+each leg (`mpp.geo.Geometry.path`), then, at a LineString task, its vertices from entry
 to exit (a Point or Polygon task is entered and left at one point).
 """
 
