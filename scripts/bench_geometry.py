@@ -1,10 +1,11 @@
-"""Geometry build time and `mpp validate` wall-clock time, per instance.
+"""Geometry build, instance loading and `mpp validate` wall-clock times, per instance.
 
 Usage: python scripts/bench_geometry.py [INSTANCE.json ...] [--repeat N]
 
-Without arguments it measures the benchmark ladder (``instances/ladder/*.json``). Both
-times are the median of ``--repeat`` runs; `mpp validate` runs in a fresh interpreter
-(start-up, load, validation and geometry), with the same ``mpp`` this script imports.
+Without arguments it measures the benchmark ladder (``instances/ladder/*.json``). Times
+are medians of ``--repeat`` runs: `Geometry.build` alone; `load_instance` (read, validate,
+which builds the geometry); `mpp validate` in a fresh interpreter (start-up and imports
+too), run with the same ``mpp`` this script imports.
 """
 
 from __future__ import annotations
@@ -14,7 +15,9 @@ import statistics
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import mpp
 from mpp.geo import Geometry
@@ -24,12 +27,20 @@ ROOT = Path(__file__).resolve().parent.parent
 PACKAGE_ROOT = Path(mpp.__file__).resolve().parent.parent
 
 
-def validate_s(path: Path) -> float:
-    """Wall-clock seconds of one ``python -m mpp validate`` run."""
-    began = time.perf_counter()
+def seconds(run: Callable[[Any], object], arg: Any, repeat: int) -> float:
+    """The median wall-clock seconds of ``repeat`` calls of ``run(arg)``."""
+    times = []
+    for _ in range(repeat):
+        began = time.perf_counter()
+        run(arg)
+        times.append(time.perf_counter() - began)
+    return statistics.median(times)
+
+
+def validate(path: Path) -> None:
+    """One ``python -m mpp validate`` run in a fresh interpreter."""
     subprocess.run([sys.executable, "-m", "mpp", "validate", str(path.resolve())],
                    cwd=PACKAGE_ROOT, check=True, capture_output=True)
-    return time.perf_counter() - began
 
 
 def main() -> None:
@@ -39,22 +50,18 @@ def main() -> None:
     args = parser.parse_args()
     paths = args.instances or sorted((ROOT / "instances" / "ladder").glob("*.json"))
     print("| instance | tasks x UAVs (GCSs, NFZs) | points | NFZ vertices "
-          "| Geometry.build (s) | `mpp validate` (s) |")
-    print("|---|---|---|---|---|---|")
+          "| Geometry.build (s) | load_instance (s) | `mpp validate` (s) |")
+    print("|---|---|---|---|---|---|---|")
     for path in paths:
         instance = load_instance(path)
-        builds = []
-        for _ in range(args.repeat):
-            began = time.perf_counter()
-            geo = Geometry.build(instance)
-            builds.append(time.perf_counter() - began)
-        validates = [validate_s(path) for _ in range(args.repeat)]
+        build = seconds(Geometry.build, instance, args.repeat)
+        load = seconds(load_instance, path, args.repeat)
+        run = seconds(validate, path, args.repeat)
         corners = sum(len(z.polygon) for z in instance.nfzs)
         size = (f"{len(instance.tasks)} x {len(instance.uavs)} "
                 f"({len(instance.gcss)}, {len(instance.nfzs)})")
-        print(f"| {path.stem} | {size} | {len(geo.points)} | {corners} "
-              f"| {statistics.median(builds):.3f} | {statistics.median(validates):.2f} |",
-              flush=True)
+        print(f"| {path.stem} | {size} | {len(instance.geometry.points)} | {corners} "
+              f"| {build:.3f} | {load:.3f} | {run:.2f} |", flush=True)
 
 
 if __name__ == "__main__":
