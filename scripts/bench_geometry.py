@@ -3,7 +3,7 @@
 Usage: python scripts/bench_geometry.py [INSTANCE.json ...] [--repeat N]
 
 Without arguments it measures the benchmark ladder (``instances/ladder/*.json``). Times
-are medians of ``--repeat`` runs: `Geometry.build` alone; `load_instance` (read, validate,
+are medians of ``--repeat`` runs, wall clock and (in brackets) CPU: `Geometry.build` alone; `load_instance` (read, validate,
 which builds the geometry); `mpp validate` in a fresh interpreter (start-up and imports
 too), run with the same ``mpp`` this script imports.
 """
@@ -11,6 +11,7 @@ too), run with the same ``mpp`` this script imports.
 from __future__ import annotations
 
 import argparse
+import resource
 import statistics
 import subprocess
 import sys
@@ -27,14 +28,23 @@ ROOT = Path(__file__).resolve().parent.parent
 PACKAGE_ROOT = Path(mpp.__file__).resolve().parent.parent
 
 
-def seconds(run: Callable[[Any], object], arg: Any, repeat: int) -> float:
-    """The median wall-clock seconds of ``repeat`` calls of ``run(arg)``."""
-    times = []
+def seconds(run: Callable[[Any], object], arg: Any, repeat: int) -> str:
+    """``"wall (CPU)"``: median seconds of ``repeat`` calls of ``run(arg)``, the CPU time
+    including child processes' (the machine is shared: CPU time is the steadier one)."""
+    walls, cpus = [], []
     for _ in range(repeat):
-        began = time.perf_counter()
+        began, cpu = time.perf_counter(), _cpu()
         run(arg)
-        times.append(time.perf_counter() - began)
-    return statistics.median(times)
+        walls.append(time.perf_counter() - began)
+        cpus.append(_cpu() - cpu)
+    return f"{statistics.median(walls):.3f} ({statistics.median(cpus):.3f})"
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and its finished children."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(
+        resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
 def validate(path: Path) -> None:
@@ -50,7 +60,7 @@ def main() -> None:
     args = parser.parse_args()
     paths = args.instances or sorted((ROOT / "instances" / "ladder").glob("*.json"))
     print("| instance | tasks x UAVs (GCSs, NFZs) | points | NFZ vertices "
-          "| Geometry.build (s) | load_instance (s) | `mpp validate` (s) |")
+          "| Geometry.build, s (CPU) | load_instance, s (CPU) | `mpp validate`, s (CPU) |")
     print("|---|---|---|---|---|---|---|")
     for path in paths:
         instance = load_instance(path)
@@ -61,7 +71,7 @@ def main() -> None:
         size = (f"{len(instance.tasks)} x {len(instance.uavs)} "
                 f"({len(instance.gcss)}, {len(instance.nfzs)})")
         print(f"| {path.stem} | {size} | {len(instance.geometry.points)} | {corners} "
-              f"| {build:.3f} | {load:.3f} | {run:.2f} |", flush=True)
+              f"| {build} | {load} | {run} |", flush=True)
 
 
 if __name__ == "__main__":
