@@ -11,6 +11,7 @@ too), run with the same ``mpp`` this script imports.
 from __future__ import annotations
 
 import argparse
+import re
 import resource
 import statistics
 import subprocess
@@ -58,7 +59,8 @@ def main() -> None:
     parser.add_argument("instances", nargs="*", type=Path)
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    paths = args.instances or sorted((ROOT / "instances" / "ladder").glob("*.json"))
+    paths = args.instances or sorted((ROOT / "instances" / "ladder").glob("*.json"),
+                                     key=lambda p: [int(x) for x in re.findall(r"\d+", p.stem)])
     print("| instance | tasks x UAVs (GCSs, NFZs) | points | NFZ vertices "
           "| Geometry.build, s (CPU) | load_instance, s (CPU) | `mpp validate`, s (CPU) |")
     print("|---|---|---|---|---|---|---|")
