@@ -136,7 +136,8 @@ class ShortestPaths:
         return cls(points, verts, length, first, np.where(detour, last, -1), next_vertex)
 
     def path(self, i: int, j: int) -> tuple[Point, ...]:
-        """The vertices of the path from point i to point j, both ends included."""
+        """The vertices of the path from point i to point j, both ends included (KeyError
+        if there is none)."""
         if i == j:
             return (self.points[i],)
         if np.isinf(self.length_nm[i, j]):
