@@ -5,11 +5,13 @@ UAV beats its next best by the most (regret-k, Potvin and Rousseau 1993) is inse
 first, at its cheapest position; a task with a single option goes before any other.
 
 A position is screened in constant time against the current timing: the task must be
-reachable before its latest start (``Routes.latest``: fixed windows and Allen relations)
-and the task after it must stay reachable before its own. The chosen position is then
-verified: the routes are timed anew (temporal network), every UAV's limits and a GCS
-assignment (coverage, types, capacities) are checked, and the next option is tried if
-any fails. Costs are a weighted sum of how much each objective grows (`Weights`).
+reachable before its latest start (``Routes.latest``: fixed windows and Allen relations),
+the task after it must stay reachable before its own, and the UAV's flight time,
+distance and fuel, grown by the estimated change, must stay about within its limits.
+The chosen position is then verified: the routes are timed anew (temporal network),
+every UAV's limits and a GCS assignment (coverage, types, capacities) are checked, and
+the next option is tried if any fails. Costs are a weighted sum of how much each
+objective grows (`Weights`).
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ from mpp.heuristic.routes import Routes
 
 SLACK_H = 1e-7
 """Timing slack of the screening test, in hours."""
+LIMIT_SLACK = 0.1
+"""The screening lets a UAV's estimated flight time, distance and fuel exceed its limits
+by this share: the estimate ignores how the right shift moves its other tasks."""
 
 
 @dataclass(frozen=True)
@@ -64,7 +69,8 @@ def allowed_uavs(routes: Routes, t: int) -> list[int]:
     return out
 
 
-def best_option(routes: Routes, t: int, u: int, w: Weights, default: int) -> Option | None:
+def best_option(routes: Routes, t: int, u: int, w: Weights, default: int, *,
+                screen_limits: bool = True) -> Option | None:
     """The cheapest screened position of task t in UAV u's route, or None."""
     tb = routes.tables
     seq = routes.seq[u]
@@ -77,6 +83,9 @@ def best_option(routes: Routes, t: int, u: int, w: Weights, default: int) -> Opt
     ret_speed = profiles[routes.return_profile[u]][1]
     cost_h = tb.cost_per_h[u]
     e_t, l_t, tau_t = early[t], late[t], tau[t]
+    _, _, used_h, used_nm, used_kg = routes.figures[u]
+    max_h, max_nm, max_kg = ((x * (1 + LIMIT_SLACK) if screen_limits else math.inf)
+                             for x in tb.limits[u])
     task_nm, base = tb.task_nm[t, u], tb.base[u]
     best: Option | None = None
     for pos in range(len(seq) + 1):
@@ -112,6 +121,8 @@ def best_option(routes: Routes, t: int, u: int, w: Weights, default: int) -> Opt
             hours = in_h + tau_t + out_h - old_h + wait
             nm = in_nm + task_nm + out_nm - old_nm + v_loiter * wait
             kg = in_h * rate + r_loiter * (tau_t + wait) + (out_h - old_h) * rate
+            if used_h + hours > max_h or used_nm + nm > max_nm or used_kg + kg > max_kg:
+                continue
             delay = max(0.0, pushed - old_arrival)
             cost = (w.distance_nm * nm + w.fuel_kg * kg + w.flight_time_h * hours
                     + w.cost * cost_h * hours + w.makespan_h * delay
@@ -135,10 +146,12 @@ class Inserter:
         self.rng = rng or random.Random(0)
         self.tries = tries
 
-    def options(self, routes: Routes, t: int, uavs: Iterable[int]) -> dict[int, Option]:
+    def options(self, routes: Routes, t: int, uavs: Iterable[int], *,
+                screen_limits: bool = True) -> dict[int, Option]:
         out = {}
         for u in uavs:
-            opt = best_option(routes, t, u, self.weights, self.default)
+            opt = best_option(routes, t, u, self.weights, self.default,
+                              screen_limits=screen_limits)
             if opt is not None:
                 out[u] = opt
         return out
@@ -185,7 +198,8 @@ class Inserter:
 
     def _place(self, routes: Routes, t: int, cache: dict[int, dict[int, Option]]) -> bool:
         """Insert t at its cheapest option that verifies (costs scaled by a random factor
-        up to ``1 + noise``): the first ``tries`` options, then, refreshed, all of them."""
+        up to ``1 + noise``): the first ``tries`` options, then all of them, refreshed
+        and without the limit screening (an estimate that may reject a feasible one)."""
         tried: set[Option] = set()
         for attempt in range(2):
             opts = sorted(cache[t].values(), key=lambda o: (self._noisy(o.cost), o.u, o.pos))
@@ -197,7 +211,8 @@ class Inserter:
                     routes.retime()
                 tried.add(opt)
             if attempt == 0:
-                cache[t] = self.options(routes, t, allowed_uavs(routes, t))
+                cache[t] = self.options(routes, t, allowed_uavs(routes, t),
+                                        screen_limits=False)
         return False
 
 
@@ -222,11 +237,11 @@ class Inserter:
 def verify_insert(routes: Routes, t: int, opt: Option) -> bool:
     """Insert t as ``opt`` if the routes stay timeable, within limits and with a GCS
     assignment; otherwise leave ``routes`` as it was and return False."""
-    saved = routes.earliest, routes.latest, routes.start
+    saved = routes.earliest, routes.latest, routes.start, routes.figures
     routes.insert(t, opt.u, opt.pos, opt.profile)
     if routes.retime() and all(routes.within_limits(u) for u, s in enumerate(routes.seq)
                                if s) and routes.gcs_choice() is not None:
         return True
     routes.withdraw(t, opt.u)
-    routes.earliest, routes.latest, routes.start = saved
+    routes.earliest, routes.latest, routes.start, routes.figures = saved
     return False

@@ -36,6 +36,8 @@ class Routes:
     earliest: list[float] = field(default_factory=list)
     latest: list[float] = field(default_factory=list)
     start: list[float] = field(default_factory=list)
+    figures: list[tuple[float, float, float, float, float]] = field(default_factory=list)
+    """Per UAV, `uav_figures` under ``start``."""
 
     @classmethod
     def empty(cls, tables: Tables, profile: int) -> Routes:
@@ -51,7 +53,8 @@ class Routes:
     def copy(self) -> Routes:
         return Routes(self.tables, [list(s) for s in self.seq], dict(self.leg_profile),
                       list(self.return_profile), [list(c) for c in self.crew],
-                      list(self.earliest), list(self.latest), list(self.start))
+                      list(self.earliest), list(self.latest), list(self.start),
+                      list(self.figures))
 
     # ------------------------------------------------------------------ editing
     def insert(self, t: int, u: int, pos: int, profile: int) -> None:
@@ -111,6 +114,7 @@ class Routes:
                 upper[seq[-1]] = early[seq[-1]]
         shifted = net.latest(upper)
         self.start = [s if math.isfinite(s) else e for s, e in zip(shifted, early, strict=True)]
+        self.figures = [self.uav_figures(u) for u in range(len(self.seq))]
         return True
 
     # ---------------------------------------------------------------- measures
@@ -142,17 +146,17 @@ class Routes:
     def objectives(self) -> dict[str, float]:
         """The six objectives under ``start`` (what `mpp.evaluate` computes, also for a
         partial solution); the search's guide, while `evaluate` judges its plans."""
-        figures = [self.uav_figures(u) for u, s in enumerate(self.seq) if s]
+        flying = [u for u, s in enumerate(self.seq) if s]
+        figures = [self.figures[u] for u in flying]
         hours = sum(f[2] for f in figures)
-        cost = sum(self.tables.cost_per_h[u] * self.uav_figures(u)[2]
-                   for u, s in enumerate(self.seq) if s)
+        cost = sum(self.tables.cost_per_h[u] * self.figures[u][2] for u in flying)
         return {"uavs": float(len(figures)), "flight_time_h": hours,
                 "fuel_kg": sum(f[4] for f in figures), "distance_nm": sum(f[3] for f in figures),
                 "cost": cost, "makespan_h": max((f[1] for f in figures), default=0.0)}
 
     def within_limits(self, u: int) -> bool:
         """Whether UAV u's flight time, distance and fuel are within its limits."""
-        _, _, hours, nm, kg = self.uav_figures(u)
+        _, _, hours, nm, kg = self.figures[u]
         return all(v <= lim * (1 + 1e-9) for v, lim in zip((hours, nm, kg),
                                                           self.tables.limits[u], strict=True))
 

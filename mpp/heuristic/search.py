@@ -249,7 +249,8 @@ def _ruin(routes: Routes, rng: random.Random) -> None:
     tb = routes.tables
     n = tb.tasks
     q = rng.randint(min(2, n), min(n, 4 + n // 6))
-    kind = rng.randrange(4)
+    flying = [u for u, s in enumerate(routes.seq) if s]
+    kind = rng.randrange(4 if flying else 3)
     seed_task = rng.randrange(n)
     if kind == 0:
         victims = rng.sample(range(n), q)
@@ -260,7 +261,6 @@ def _ruin(routes: Routes, rng: random.Random) -> None:
         s0 = routes.start[seed_task]
         victims = sorted(range(n), key=lambda t: abs(routes.start[t] - s0))[:q]
     else:
-        flying = [u for u, s in enumerate(routes.seq) if s]
         u = rng.choice(flying)
         victims = list(routes.seq[u])
         if len(victims) < q:
