@@ -30,10 +30,11 @@ from mpp.model import Instance, Plan
 
 DECISIONS = ("assignments", "orders", "gcss", "profiles", "sensors")
 
-DEFAULT_TIME_LIMIT = 0.5
-"""Seconds per CP-SAT completion. On the paper's instances a completion is proven
-optimal or infeasible in a few milliseconds; the rare hard ones (instance 3) would take
-seconds to prove and are cut here with the best plan found (docs/ga_vs_exact.md)."""
+DEFAULT_TIME_LIMIT = 0.1
+"""Seconds per CP-SAT completion. On the paper's instances most completions are proven
+optimal or infeasible in a few milliseconds; the harder ones (4d and 4e: GCS choices;
+instance 3) are cut here with the best plan found, which the GA then improves on
+(docs/ga_vs_exact.md)."""
 
 
 class Completer:

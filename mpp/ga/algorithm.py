@@ -31,6 +31,7 @@ from mpp.front import Front
 from mpp.ga._creator import fitness_class
 from mpp.ga.encoding import Chromosome
 from mpp.ga.fitness import PENALTY, ChromosomeFitness, MapFn, Outcome, Repair
+from mpp.ga.local import ParetoLocalSearch
 from mpp.ga.operators import cx_chromosome, mut_chromosome, mut_swap_uavs
 from mpp.ga.result import GAResult, GenerationStats, Statistics
 from mpp.ga.selection import SORTS, sel_nsga2, sel_roulette_ranked
@@ -38,6 +39,9 @@ from mpp.indicators import hypervolume_gap
 from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 log = logging.getLogger("mpp.ga")
+
+CHUNK = 64
+"""Chromosomes judged between two looks at the clock when a run has a time limit."""
 
 METHOD = "moga-csp"
 """The ``method`` of the fronts the GA writes."""
@@ -69,6 +73,10 @@ class GAParams:
     """Probability that a child is mutated (the paper's mutation probability)."""
     swap_pb: float = 0.0
     """Probability that a child also gets `mut_swap_uavs` (not in the paper: 0)."""
+    local_moves: int = 0
+    """Pareto local search (not in the paper: 0): up to this many of a generation's
+    ``lambda_ - mu`` children are instead neighbours (`mpp.ga.local`) of the front's
+    members not yet explored (all of them when it is ``lambda_ - mu`` or more)."""
     indpb: float | None = None
     """Per-gene mutation probability; None: one gene per part on average."""
     nd: str = "moocore"
@@ -77,6 +85,9 @@ class GAParams:
     """Decode with the right-shifted schedule (see `mpp.ga.decode`), not the earliest."""
     penalty: float = PENALTY
     """Objective value of an infeasible plan, plus its number of violations."""
+    repair_budget: int | None = None
+    """Infeasible new chromosomes per generation given to the repair hook, fewest
+    violations first; None: every one."""
     lamarckian: bool = True
     """Write a repaired plan's encoding back into the individual."""
     cache_size: int = 200_000
@@ -94,7 +105,8 @@ class GAParams:
         """
         preset: dict[str, object] = {"population": 200, "initial_population": 1000,
                                      "mu": 20, "lambda_": 200, "generations": 60,
-                                     "stop_generations": 30, "mutpb": 1.0, "swap_pb": 0.5}
+                                     "stop_generations": 30, "mutpb": 1.0, "swap_pb": 0.5,
+                                     "local_moves": 45, "repair_budget": 5}
         return cls(**{**preset, **changes})
 
     def __post_init__(self) -> None:
@@ -108,6 +120,11 @@ class GAParams:
             raise ValueError(f"GAParams.mu ({self.mu}) exceeds population ({self.population})")
         if self.lambda_ <= self.mu:
             raise ValueError(f"GAParams.lambda_ ({self.lambda_}) must exceed mu ({self.mu})")
+        if self.repair_budget is not None and self.repair_budget < 0:
+            raise ValueError(f"GAParams.repair_budget must be >= 0 or None, not "
+                             f"{self.repair_budget}")
+        if self.local_moves < 0:
+            raise ValueError(f"GAParams.local_moves must be >= 0, not {self.local_moves}")
         if self.generations < 0 or self.stop_generations < 1:
             raise ValueError("GAParams.generations must be >= 0 and stop_generations >= 1")
         for name in ("cxpb", "mutpb", "swap_pb"):
@@ -194,6 +211,7 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
                                 right_shift=p.right_shift, penalty=p.penalty)
     space = fitness.space
     run = _Run(fitness, fitness_class(len(objectives)), map_fn or map, p)
+    search = ParetoLocalSearch(fitness.decoder)
     stats = Statistics()
     pop: list[Chromosome] = []
     unchanged, converged, interrupted, timed_out, gen = 0, False, False, False, 0
@@ -201,9 +219,9 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
         size = p.initial_population or p.population
         initial_pop = [space.encode(plan) for plan in initial][:size]
         initial_pop += [space.random(rng) for _ in range(size - len(initial_pop))]
-        evaluations = run.evaluate(initial_pop)
-        pop = initial_pop if size == p.population else sel_nsga2(initial_pop, p.population,
-                                                                 p.nd)
+        initial_pop, evaluations = run.evaluate(initial_pop, deadline)
+        pop = initial_pop if len(initial_pop) <= p.population \
+            else sel_nsga2(initial_pop, p.population, p.nd)
         front = _front_keys(pop, run)
         _record(stats, run.stats(0, evaluations, pop, front, exact_arr, started), progress)
         n_children = p.lambda_ - p.mu
@@ -212,8 +230,10 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
                 timed_out, gen = True, gen - 1
                 break
             parents = sel_nsga2(pop, p.mu, p.nd)
+            neighbours = search.step(_front_members(pop, run), min(p.local_moves, n_children),
+                                     run.cache.__contains__, rng) if p.local_moves else []
             children: list[Chromosome] = []
-            while len(children) < n_children:
+            while len(children) < n_children - len(neighbours):
                 a, b = (c.copy() for c in sel_roulette_ranked(parents, 2, rng))
                 if rng.random() < p.cxpb:
                     cx_chromosome(a, b, rng)
@@ -224,9 +244,13 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
                         mut_swap_uavs(child, space, rng)
                     del child.fitness.values
                 children.extend((a, b))
-            children = children[:n_children]
-            evaluations = run.evaluate(children)
-            pop = sel_nsga2(pop + children, p.population, p.nd)
+            children = children[:n_children - len(neighbours)]
+            evaluated, evaluations = run.evaluate(children + neighbours, deadline)
+            done = {id(ind) for ind in evaluated}
+            children = [c for c in children if id(c) in done]
+            neighbours = [c for c in neighbours if id(c) in done]
+            pop = sel_nsga2(pop + children + _improving(neighbours, front, run), p.population,
+                            p.nd)
             new_front = _front_keys(pop, run)
             unchanged = unchanged + 1 if new_front and new_front == front else 0
             front = new_front
@@ -284,11 +308,24 @@ class _Run:
         self.fitness_cls = fitness_cls
         self.map_fn = map_fn
         self.params = params
+        self.judge = ChromosomeFitness(fitness.instance, fitness.objectives,
+                                       right_shift=fitness.decoder.right_shift,
+                                       penalty=fitness.penalty)
+        """The fitness without repair: what ``map_fn`` runs (picklable)."""
         self.cache: OrderedDict[tuple, Outcome] = OrderedDict()
         self.total = 0
+        self.repairs = 0
 
-    def evaluate(self, individuals: list[Chromosome]) -> int:
-        """Give every individual its fitness; returns how many were newly evaluated."""
+    def evaluate(self, individuals: list[Chromosome], deadline: float | None = None
+                 ) -> tuple[list[Chromosome], int]:
+        """Give the individuals their fitness; returns those evaluated and how many
+        chromosomes were new.
+
+        New chromosomes are judged (``map_fn``) in chunks of `CHUNK` while ``deadline``
+        (a `time.perf_counter` value) has not passed, at least one chunk; without a
+        deadline all at once. Then up to ``repair_budget`` of the new infeasible ones,
+        fewest violations first, go to the repair hook, one by one until the deadline.
+        """
         keys = [ind.key() for ind in individuals]
         found: dict[tuple, Outcome] = {}
         todo: dict[tuple, Chromosome] = {}
@@ -302,13 +339,26 @@ class _Run:
                 todo[key] = Chromosome(list(ind.uavs), list(ind.order), list(ind.gcs),
                                        list(ind.profiles), list(ind.sensors),
                                        list(ind.returns))
-        for key, outcome in zip(todo, self.map_fn(self.fitness, list(todo.values())),
-                                strict=True):
-            found[key] = self.cache[key] = outcome
+        pending = list(todo.items())
+        step = len(pending) if deadline is None else CHUNK
+        judged: list[tuple[tuple, Chromosome]] = []
+        while pending and (not judged or deadline is None
+                           or time.perf_counter() < deadline):
+            chunk, pending = pending[:step], pending[step:]
+            for (key, ch), outcome in zip(chunk, self.map_fn(self.judge, [c for _, c in chunk]),
+                                          strict=True):
+                found[key] = outcome
+            judged += chunk
+        self._repair(judged, found, deadline)
+        for key, _ in judged:
+            self.cache[key] = found[key]
         while len(self.cache) > self.params.cache_size:
             self.cache.popitem(last=False)
+        done = []
         for ind, key in zip(individuals, keys, strict=True):
-            outcome = found[key]
+            outcome = found.get(key)
+            if outcome is None:
+                continue
             if self.params.lamarckian and outcome.genes is not None:
                 g = outcome.genes
                 ind.uavs, ind.order, ind.gcs = list(g.uavs), list(g.order), list(g.gcs)
@@ -318,8 +368,26 @@ class _Run:
                 ind.fitness = self.fitness_cls()
             ind.fitness.values = outcome.values
             ind.fitness.outcome = outcome
-        self.total += len(todo)
-        return len(todo)
+            done.append(ind)
+        self.total += len(judged)
+        return done, len(judged)
+
+    def _repair(self, judged: list[tuple[tuple, Chromosome]], found: dict[tuple, Outcome],
+                deadline: float | None) -> None:
+        """Repair the budgeted share of the infeasible ``judged`` chromosomes in place in
+        ``found`` (fewest violations first, ties in order)."""
+        if self.fitness.repair is None:
+            return
+        broken = sorted((kc for kc in judged if not found[kc[0]].feasible),
+                        key=lambda kc: found[kc[0]].violations)
+        budget = self.params.repair_budget
+        for key, ch in broken if budget is None else broken[:budget]:
+            if deadline is not None and time.perf_counter() >= deadline:
+                break
+            self.repairs += 1
+            outcome = self.fitness.repaired(ch)
+            if outcome is not None:
+                found[key] = outcome
 
     @staticmethod
     def outcome(ind: Chromosome) -> Outcome:
@@ -357,6 +425,24 @@ def _nondominated(points: list[tuple[float, ...]]) -> list[int]:
             keep.append(i)
             seen.add(pt)
     return keep
+
+
+def _front_members(pop: list[Chromosome], run: _Run) -> list[Chromosome]:
+    """The population's feasible non-dominated individuals (first of equal points),
+    sorted by objective vector."""
+    feasible = [ind for ind in pop if run.outcome(ind).feasible]
+    if not feasible:
+        return []
+    keep = _nondominated([tuple(ind.fitness.values) for ind in feasible])
+    return sorted((feasible[i] for i in keep), key=lambda ind: tuple(ind.fitness.values))
+
+
+def _improving(candidates: list[Chromosome], front: frozenset[tuple[float, ...]],
+               run: _Run) -> list[Chromosome]:
+    """The feasible ``candidates`` that no point of ``front`` weakly dominates."""
+    return [c for c in candidates if run.outcome(c).feasible
+            and not any(all(f <= v for f, v in zip(pt, c.fitness.values, strict=True))
+                        for pt in front)]
 
 
 def _front_keys(pop: list[Chromosome], run: _Run) -> frozenset[tuple[float, ...]]:

@@ -11,8 +11,9 @@ decoded plan (the CP-SAT completion oracle of `mpp.cp` fits: it keeps the plan's
 assignment and order and completes the rest). If it returns a plan that `evaluate` finds
 feasible, that plan is the individual's, with its objectives, and its encoding is written
 back into the individual (Lamarckian repair) when it fits the gene space. ``None`` or an
-infeasible answer leaves the penalty. With a process map, ``repair`` must be picklable (a
-module-level function or a picklable callable object).
+infeasible answer leaves the penalty. `ChromosomeFitness.judge` and
+`ChromosomeFitness.repaired` are the two steps, for a caller (the GA) that repairs only
+some infeasible chromosomes; with a process map only ``judge`` runs in the workers.
 """
 
 from __future__ import annotations
@@ -70,20 +71,30 @@ class ChromosomeFitness:
 
     def __call__(self, ch: Chromosome) -> Outcome:
         """Decode, judge and (if infeasible and a repair is given) repair ``ch``."""
-        plan = self.decoder(ch).plan
-        verdict = evaluate(self.instance, plan)
+        outcome = self.judge(ch)
+        if outcome.feasible or self.repair is None:
+            return outcome
+        return self.repaired(ch) or outcome
+
+    def judge(self, ch: Chromosome) -> Outcome:
+        """Decode and judge ``ch``, without repair."""
+        verdict = evaluate(self.instance, self.decoder(ch).plan)
         if verdict.feasible:
             return Outcome(self._values(verdict.objectives), True, 0)
-        outcome = Outcome((self.penalty + len(verdict.violations),) * len(self.objectives),
-                          False, len(verdict.violations))
+        return Outcome((self.penalty + len(verdict.violations),) * len(self.objectives),
+                       False, len(verdict.violations))
+
+    def repaired(self, ch: Chromosome) -> Outcome | None:
+        """The outcome of repairing ``ch``'s plan, or None when there is no repair or it
+        gives no feasible plan."""
         if self.repair is None:
-            return outcome
-        fixed = self.repair(self.instance, plan)
+            return None
+        fixed = self.repair(self.instance, self.decoder(ch).plan)
         if fixed is None:
-            return outcome
+            return None
         verdict = evaluate(self.instance, fixed)
         if not verdict.feasible:
-            return outcome
+            return None
         try:
             genes = self.space.encode(fixed)
         except (ValueError, KeyError):

@@ -113,14 +113,7 @@ def mut_uniform_tasks(ind: Chromosome, space: GeneSpace, rng: random.Random,
         k = rng.randrange(len(uavs))
         others = set(uavs[:k] + uavs[k + 1:])
         u = rng.choice([c for c in space.capable[t] if c not in others])
-        profiles = list(ind.profiles[t])
-        sensors = list(ind.sensors[t])
-        uavs[k], profiles[k], sensors[k] = (u, rng.choice(space.profiles[u]),
-                                            rng.choice(space.sensors[t][u]))
-        slots = sorted(range(len(uavs)), key=uavs.__getitem__)
-        ind.uavs[t] = tuple(uavs[i] for i in slots)
-        ind.profiles[t] = tuple(profiles[i] for i in slots)
-        ind.sensors[t] = tuple(sensors[i] for i in slots)
+        set_slot(ind, t, k, u, rng.choice(space.profiles[u]), rng.choice(space.sensors[t][u]))
     return (ind,)
 
 
@@ -158,13 +151,21 @@ def mut_chromosome(ind: Chromosome, space: GeneSpace, rng: random.Random,
 
 
 def mut_swap_uavs(ind: Chromosome, space: GeneSpace, rng: random.Random) -> tuple[Chromosome]:
-    """Swap the roles of two random UAVs u and v: every task that one of them performs
-    (and the other does not, and can) goes to the other, with the same profile and sensor
-    where still valid (else random valid ones); their return profiles are swapped when
-    both have them. Tasks the other UAV cannot perform stay where they are."""
+    """Swap the roles of two random UAVs (`swap_uav_roles`), profiles and sensors that
+    the other UAV lacks drawn with ``rng``."""
     if space.n_uavs < 2:
         return (ind,)
     u, v = rng.sample(range(space.n_uavs), 2)
+    return (swap_uav_roles(ind, space, u, v, rng),)
+
+
+def swap_uav_roles(ind: Chromosome, space: GeneSpace, u: int, v: int,
+                   rng: random.Random | None = None) -> Chromosome:
+    """Swap the roles of UAVs u and v: every task that one of them performs (and the
+    other does not, and can) goes to the other, with the same profile and sensor where
+    still valid (else random valid ones, or the first valid ones without ``rng``); their
+    return profiles are swapped when both have them. Tasks the other UAV cannot perform
+    stay where they are."""
     for t in range(space.n_tasks):
         uavs = list(ind.uavs[t])
         if (u in uavs) == (v in uavs):
@@ -173,17 +174,24 @@ def mut_swap_uavs(ind: Chromosome, space: GeneSpace, rng: random.Random) -> tupl
         if new not in space.capable[t]:
             continue
         k = uavs.index(old)
-        profiles, sensors = list(ind.profiles[t]), list(ind.sensors[t])
-        uavs[k] = new
-        if profiles[k] not in space.profiles[new]:
-            profiles[k] = rng.choice(space.profiles[new])
-        if sensors[k] not in space.sensors[t][new]:
-            sensors[k] = rng.choice(space.sensors[t][new])
-        slots = sorted(range(len(uavs)), key=uavs.__getitem__)
-        ind.uavs[t] = tuple(uavs[i] for i in slots)
-        ind.profiles[t] = tuple(profiles[i] for i in slots)
-        ind.sensors[t] = tuple(sensors[i] for i in slots)
+        profile, sensor = ind.profiles[t][k], ind.sensors[t][k]
+        if profile not in space.profiles[new]:
+            profile = rng.choice(space.profiles[new]) if rng else space.profiles[new][0]
+        if sensor not in space.sensors[t][new]:
+            sensor = rng.choice(space.sensors[t][new]) if rng else space.sensors[t][new][0]
+        set_slot(ind, t, k, new, profile, sensor)
     ru, rv = ind.returns[u], ind.returns[v]
     if ru in space.profiles[v] and rv in space.profiles[u]:
         ind.returns[u], ind.returns[v] = rv, ru
-    return (ind,)
+    return ind
+
+
+def set_slot(ind: Chromosome, t: int, k: int, u: int, profile: str, sensor: str) -> None:
+    """Make slot ``k`` of task ``t`` ``(u, profile, sensor)`` and sort the task's slots by
+    UAV again (in place)."""
+    uavs, profiles, sensors = list(ind.uavs[t]), list(ind.profiles[t]), list(ind.sensors[t])
+    uavs[k], profiles[k], sensors[k] = u, profile, sensor
+    slots = sorted(range(len(uavs)), key=uavs.__getitem__)
+    ind.uavs[t] = tuple(uavs[i] for i in slots)
+    ind.profiles[t] = tuple(profiles[i] for i in slots)
+    ind.sensors[t] = tuple(sensors[i] for i in slots)

@@ -27,10 +27,11 @@ def _exact(iid: str):
     return instance, load_front(path, instance)
 
 
-@pytest.mark.parametrize("iid", ["3", "1"])
+@pytest.mark.parametrize("iid", ["3", "1", "5"])
 def test_fast_preset_reaches_the_exact_front(iid: str) -> None:
     """With `GAParams.fast` and one seed the GA's front has hypervolume gap <= 1e-3 to the
-    stored exact front, and every plan of it passes `evaluate` with the point's values."""
+    stored exact front, and every plan of it passes `evaluate` with the point's values
+    (on 5, seed 0 missed a point before the local search)."""
     instance, exact = _exact(iid)
     result = nsga2(instance, OBJ, seed=0, params=GAParams.fast(), exact=exact.points)
     assert hypervolume_gap(result.front.points, exact.points) <= 1e-3

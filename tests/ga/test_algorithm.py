@@ -10,6 +10,7 @@ import pytest
 from mpp.evaluate import evaluate
 from mpp.ga import ChromosomeFitness, GAParams, ProcessMap, Statistics, nsga2
 from mpp.ga.encoding import GeneSpace
+from mpp.ga.algorithm import CHUNK
 from mpp.ga.fitness import PENALTY
 
 SMALL = {"population": 40, "mu": 10, "lambda_": 40, "generations": 15}
@@ -93,7 +94,8 @@ def test_convergence_stops_the_run(tiny) -> None:
 
 @pytest.mark.parametrize("bad", [
     {"mu": 0}, {"mu": 50, "population": 40}, {"lambda_": 10, "mu": 10}, {"mutpb": 1.5},
-    {"nd": "quick"}, {"stop_generations": 0}, {"indpb": -0.1},
+    {"nd": "quick"}, {"stop_generations": 0}, {"indpb": -0.1}, {"local_moves": -1},
+    {"repair_budget": -1},
 ])
 def test_invalid_parameters_are_refused(bad) -> None:
     """GAParams rejects out-of-range values at construction."""
@@ -156,3 +158,37 @@ def test_polish_hook_is_applied_to_each_front_plan(tiny, tiny_run) -> None:
     result = nsga2(tiny[0], OBJ, seed=3, polish=polish, **SMALL)
     assert len(seen) == len(tiny_run.front)
     assert result.front.points == tiny_run.front.points
+
+
+def test_repair_budget_caps_the_repairs_of_each_generation(allen) -> None:
+    """With repair_budget=2 at most two infeasible chromosomes a generation reach the
+    repair hook, the ones with the fewest violations among that generation's new ones."""
+    inst = allen[0]
+    calls: list[int] = []
+
+    def repair(instance, plan):
+        calls.append(len(evaluate(instance, plan).violations))
+        return None
+
+    per_generation = []
+    result = nsga2(inst, OBJ, seed=4, population=30, mu=5, lambda_=30, generations=5,
+                   repair=repair, repair_budget=2,
+                   progress=lambda row: per_generation.append(len(calls)))
+    counts = np.diff([0, *per_generation])
+    assert len(counts) == result.generations + 1
+    assert max(counts) <= 2 and sum(counts) > 0
+    unlimited: list[int] = []
+    nsga2(inst, OBJ, seed=4, population=30, mu=5, lambda_=30, generations=0,
+          repair=lambda i, p: unlimited.append(len(evaluate(i, p).violations)))
+    assert calls[:2] == sorted(unlimited)[:2]
+
+
+def test_time_limit_cuts_the_evaluation_and_the_repair(allen) -> None:
+    """A passed deadline stops the judging after the first chunk of a generation and
+    repairs nothing: the run returns generation 0 of that chunk."""
+    calls = []
+    result = nsga2(allen[0], OBJ, seed=1, population=30, mu=5, lambda_=30,
+                   initial_population=3 * CHUNK, time_limit=0.0,
+                   repair=lambda i, p: calls.append(p))
+    assert result.generations == 0 and result.stopped_by_time
+    assert result.evaluations == CHUNK and calls == []
