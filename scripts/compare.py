@@ -8,7 +8,8 @@ hypervolume gap to ``instances/fronts/<id>__distance_nm__makespan_h.json``. Writ
 ``docs/ga_vs_exact.md`` (the table) and ``docs/ga_vs_exact.csv`` (one row per instance
 and repair setting).
 
-With repair, every infeasible decoded plan goes to the CP-SAT completion oracle
+With repair, the infeasible chromosomes the preset's ``repair_budget`` allows (per
+generation, fewest violations first) go to the CP-SAT completion oracle
 (`mpp.cp.complete.repair_oracle` on ``distance_nm``, keeping the plan's task assignment
 and order; one fresh `Completer`, hence an empty cache, per run); its call counts are
 reported. The written notes say, per setting, whether the targets hold (median gap <= 1e-3
@@ -228,7 +229,9 @@ def markdown(rows: list[dict], params: GAParams, seeds: list[int], command: str,
         f"({len(seeds)} runs per instance and setting); `GAParams.fast()` ({preset}; "
         "the other fields are the paper's defaults). Exact fronts: "
         "`instances/fronts/<id>__distance_nm__makespan_h.json` (CP-SAT, exact up to its "
-        "stated resolution). The initial populations are random: no CP-SAT plan is seeded.",
+        "stated resolution). The initial populations are random: no CP-SAT plan is seeded. "
+        "`local_moves` children a generation are moves of the Pareto local search "
+        "(`mpp.ga.local`) from the front's unexplored members.",
         "",
         f"Command: `{command}`",
         "",
@@ -241,8 +244,8 @@ def markdown(rows: list[dict], params: GAParams, seeds: list[int], command: str,
         "gap <= 1e-3 (generations to converge) and *evals to 1e-3* the evaluations spent "
         "by then; *evals* counts plans decoded and judged (cache hits excluded, generation 0 "
         "included); *s* is wall-clock seconds on one core, repair included; sizes are "
-        "points. With repair: *calls* are the oracle's calls per run (one per infeasible "
-        "decoded plan), *hit rate* the share of all calls answered from its cache, *CP "
+        "points. With repair: *calls* are the oracle's calls per run (one per repaired "
+        "chromosome), *hit rate* the share of all calls answered from its cache, *CP "
         "solves* the CP-SAT runs per run, *timeouts* the solves (all runs together) cut by "
         "the time limit, *CP s* the seconds per run in those solves.",
         "",
@@ -263,7 +266,10 @@ def markdown(rows: list[dict], params: GAParams, seeds: list[int], command: str,
                     "CP-SAT completion oracle `repair_oracle(instance, 'distance_nm', "
                     f"time_limit={time_limit})` (keeps the assignment and the order; "
                     f"{limit} and one worker per solve; answers cached by the fixed "
-                    "decisions) on every infeasible decoded plan, Lamarckian write-back.", ""]
+                    "decisions) on at most "
+                    f"{params.repair_budget if params.repair_budget is not None else 'every'} "
+                    "new infeasible chromosomes a generation (fewest violations first), "
+                    "Lamarckian write-back.", ""]
         else:
             out += ["## Without repair", ""]
         out += [head, rule]

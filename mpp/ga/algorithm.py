@@ -5,7 +5,10 @@ One generation: the ``mu`` best of the population by NSGA-II order are the paren
 rank weights), crossed with `cx_chromosome` (probability ``cxpb``) and mutated with
 `mut_chromosome` (probability ``mutpb`` per child), so parents and children together
 number ``lambda_`` as in Algorithm 1; NSGA-II survival (`sel_nsga2`) then keeps
-``population`` of the old population and the children (mu + lambda elitism). The run stops
+``population`` of the old population and the children (mu + lambda elitism). Not in the
+paper (``local_moves``, the fast preset): up to ``local_moves`` of the children are instead
+neighbours of the front's members by `mpp.ga.local`'s multi-gene moves (a Pareto local
+search), and only those that no front point weakly dominates join the survival. The run stops
 after ``generations`` generations, or earlier when the population's feasible Pareto front
 (its set of objective vectors) has been the same, and non-empty, for ``stop_generations``
 consecutive generations.
@@ -158,8 +161,9 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
     params, **overrides
         `GAParams`, or its fields as keywords (``population=200``), or both (keywords win).
     repair
-        ``repair(instance, plan) -> Plan | None``, called on every infeasible decoded plan
-        (see `mpp.ga.fitness`); e.g. the CP-SAT completion oracle.
+        ``repair(instance, plan) -> Plan | None``, called on the infeasible decoded plans
+        of new chromosomes, at most ``repair_budget`` a generation (fewest violations
+        first; see `mpp.ga.fitness`), in this process; e.g. the CP-SAT completion oracle.
     polish
         ``polish(instance, plan) -> Plan | None``, called once on each plan of the final
         front; feasible answers join the front, which is then filtered again.
@@ -170,10 +174,14 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
         How fitness is mapped over new chromosomes: the builtin ``map`` (default) or a
         `ProcessMap`.
     initial
-        Plans to seed the initial population with (encoded; they replace random ones).
+        Plans to seed the initial population with (encoded; they replace random ones
+        and are judged first, so a time limit never drops them).
     time_limit
         Seconds; the run stops at the end of the first generation that passes it (None:
-        no limit). A time limit makes a run depend on the machine's speed.
+        no limit). Within that generation, judging stops after the chunk (`CHUNK`
+        chromosomes) that passes it and repair after the call that does, so a run ends
+        at most about one chunk and one repair call late. A time limit makes a run
+        depend on the machine's speed.
     progress
         Called with each generation's `GenerationStats` row (generation 0 included).
 
@@ -345,7 +353,7 @@ class _Run:
         while pending and (not judged or deadline is None
                            or time.perf_counter() < deadline):
             chunk, pending = pending[:step], pending[step:]
-            for (key, ch), outcome in zip(chunk, self.map_fn(self.judge, [c for _, c in chunk]),
+            for (key, _), outcome in zip(chunk, self.map_fn(self.judge, [c for _, c in chunk]),
                                           strict=True):
                 found[key] = outcome
             judged += chunk

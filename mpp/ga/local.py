@@ -1,10 +1,10 @@
-"""The neighbourhood of a chromosome: the one-decision moves of a Pareto local search.
+"""The moves of a Pareto local search: one planning decision each, several genes at once.
 
 The paper's operators change one gene at a time, but many plans differ from their
 neighbours on the front by a *move* that changes several genes together: a task handed to
 another UAV must also be placed among that UAV's tasks in the order, and the UAV may need
-another GCS (instance 5: moving a task onto a UAV whose GCS is full or too far). Each
-neighbour of `neighbours` is one such move, kept inside the `GeneSpace`:
+another GCS (instance 5: moving a task onto a UAV whose GCS is full or too far). The
+moves, each keeping the chromosome inside the `GeneSpace`:
 
 - *relocate*: one UAV slot of a task goes to another capable UAV (or stays on its UAV),
   and the task is placed in the order just before one of that UAV's tasks or after its
@@ -32,10 +32,10 @@ from mpp.ga.decode import Decoder
 from mpp.ga.encoding import Chromosome, GeneSpace
 from mpp.ga.operators import set_slot, swap_uav_roles
 
-
 Move = tuple
-"""One move: ``("relocate", t, k, v, gap, fast)``, ``("profile", t, k, p)``, ``("sensor", t, k,
-s)``, ``("return", u, p)``, ``("gcs", u, g)`` or ``("swap", u, v)``; `apply_move` makes its chromosome."""
+"""One move: ``("relocate", t, k, v, gap, fast)``, ``("profile", t, k, p)``,
+``("sensor", t, k, s)``, ``("return", u, p)``, ``("gcs", u, g)`` or ``("swap", u, v)``;
+`apply_move` makes its chromosome."""
 
 
 def moves(ch: Chromosome, space: GeneSpace,
@@ -89,12 +89,6 @@ def apply_move(ch: Chromosome, space: GeneSpace, sequences: Sequence[Sequence[in
     return nb
 
 
-def neighbours(ch: Chromosome, space: GeneSpace,
-               sequences: Sequence[Sequence[int]]) -> list[Chromosome]:
-    """The chromosomes of all `moves` of ``ch``."""
-    return [apply_move(ch, space, sequences, m) for m in moves(ch, space, sequences)]
-
-
 def relocate(ch: Chromosome, space: GeneSpace, sequences: Sequence[Sequence[int]], t: int,
              k: int, v: int, gap: int, *, fast: bool = False) -> Chromosome:
     """``ch`` with slot ``k`` of task ``t`` flown by UAV ``v``, and ``t`` placed in the order
@@ -109,8 +103,10 @@ def relocate(ch: Chromosome, space: GeneSpace, sequences: Sequence[Sequence[int]
     seq = [x for x in sequences[v] if x != t]
     speeds = space.instance.uavs[v].profiles
     quick = max(space.profiles[v], key=lambda p: speeds[p].speed_kt)
-    profile = quick if fast else ch.profiles[t][k] if ch.profiles[t][k] in space.profiles[v] \
+    profile = ch.profiles[t][k] if ch.profiles[t][k] in space.profiles[v] \
         else space.profiles[v][0]
+    if fast:
+        profile = quick
     sensor = ch.sensors[t][k] if ch.sensors[t][k] in space.sensors[t][v] \
         else space.sensors[t][v][0]
     nb = _with_slot(ch, t, k, v, profile, sensor)
@@ -189,6 +185,7 @@ class ParetoLocalSearch:
         each (what a member cannot use goes to the next ones)."""
         keys = [m.key() for m in members]
         todo = [(m, k) for m, k in zip(members, keys, strict=True) if k not in self.explored]
+        keys = set(keys)
         self._pending = {k: v for k, v in self._pending.items() if k in keys}
         out: list[Chromosome] = []
         drawn: set[tuple] = set()

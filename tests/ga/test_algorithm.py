@@ -9,8 +9,8 @@ import pytest
 
 from mpp.evaluate import evaluate
 from mpp.ga import ChromosomeFitness, GAParams, ProcessMap, Statistics, nsga2
-from mpp.ga.encoding import GeneSpace
 from mpp.ga.algorithm import CHUNK
+from mpp.ga.encoding import GeneSpace
 from mpp.ga.fitness import PENALTY
 
 SMALL = {"population": 40, "mu": 10, "lambda_": 40, "generations": 15}
