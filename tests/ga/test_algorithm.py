@@ -54,6 +54,28 @@ def test_process_map_gives_the_serial_result(tiny, tiny_run) -> None:
     assert parallel.front.points == tiny_run.front.points
 
 
+def test_local_search_runs_are_deterministic_serial_or_parallel(tiny) -> None:
+    """With the local search (it hands out neighbours on tiny from generation 1) and the
+    repair budget on, a seed still gives one result, through the builtin map or worker
+    processes."""
+    params = GAParams.fast(population=40, initial_population=60, mu=8, lambda_=40,
+                           generations=6, local_moves=20, repair_budget=3)
+
+    def run(**extra):
+        return nsga2(tiny[0], OBJ, seed=5, params=params, repair=_no_repair, **extra)
+
+    first, second = run(), run()
+    with ProcessMap(2) as pmap:
+        parallel = run(map_fn=pmap)
+    for other in (second, parallel):
+        assert other.front.points == first.front.points
+        assert other.statistics.column("evaluations") == first.statistics.column("evaluations")
+
+
+def _no_repair(instance, plan):
+    return None
+
+
 def test_a_constrained_instance_becomes_feasible(allen) -> None:
     """On the instance with every Allen relation, where random plans are infeasible, the
     GA still reaches feasible plans."""
