@@ -43,7 +43,7 @@ from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 log = logging.getLogger("mpp.ga")
 
-CHUNK = 64
+CHUNK = 16
 """Chromosomes judged between two looks at the clock when a run has a time limit."""
 
 METHOD = "moga-csp"
