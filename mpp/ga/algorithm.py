@@ -5,7 +5,10 @@ One generation: the ``mu`` best of the population by NSGA-II order are the paren
 rank weights), crossed with `cx_chromosome` (probability ``cxpb``) and mutated with
 `mut_chromosome` (probability ``mutpb`` per child), so parents and children together
 number ``lambda_`` as in Algorithm 1; NSGA-II survival (`sel_nsga2`) then keeps
-``population`` of the old population and the children (mu + lambda elitism). The run stops
+``population`` of the old population and the children (mu + lambda elitism). Not in the
+paper (``local_moves``, the fast preset): up to ``local_moves`` of the children are instead
+neighbours of the front's members by `mpp.ga.local`'s multi-gene moves (a Pareto local
+search), and only those that no front point weakly dominates join the survival. The run stops
 after ``generations`` generations, or earlier when the population's feasible Pareto front
 (its set of objective vectors) has been the same, and non-empty, for ``stop_generations``
 consecutive generations.
@@ -31,6 +34,7 @@ from mpp.front import Front
 from mpp.ga._creator import fitness_class
 from mpp.ga.encoding import Chromosome
 from mpp.ga.fitness import PENALTY, ChromosomeFitness, MapFn, Outcome, Repair
+from mpp.ga.local import ParetoLocalSearch
 from mpp.ga.operators import cx_chromosome, mut_chromosome, mut_swap_uavs
 from mpp.ga.result import GAResult, GenerationStats, Statistics
 from mpp.ga.selection import SORTS, sel_nsga2, sel_roulette_ranked
@@ -38,6 +42,9 @@ from mpp.indicators import hypervolume_gap
 from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 log = logging.getLogger("mpp.ga")
+
+CHUNK = 16
+"""Chromosomes judged between two looks at the clock when a run has a time limit."""
 
 METHOD = "moga-csp"
 """The ``method`` of the fronts the GA writes."""
@@ -69,6 +76,10 @@ class GAParams:
     """Probability that a child is mutated (the paper's mutation probability)."""
     swap_pb: float = 0.0
     """Probability that a child also gets `mut_swap_uavs` (not in the paper: 0)."""
+    local_moves: int = 0
+    """Pareto local search (not in the paper: 0): up to this many of a generation's
+    ``lambda_ - mu`` children are instead neighbours (`mpp.ga.local`) of the front's
+    members not yet explored (all of them when it is ``lambda_ - mu`` or more)."""
     indpb: float | None = None
     """Per-gene mutation probability; None: one gene per part on average."""
     nd: str = "moocore"
@@ -77,6 +88,9 @@ class GAParams:
     """Decode with the right-shifted schedule (see `mpp.ga.decode`), not the earliest."""
     penalty: float = PENALTY
     """Objective value of an infeasible plan, plus its number of violations."""
+    repair_budget: int | None = None
+    """Infeasible new chromosomes per generation given to the repair hook, fewest
+    violations first; None: every one."""
     lamarckian: bool = True
     """Write a repaired plan's encoding back into the individual."""
     cache_size: int = 200_000
@@ -94,7 +108,8 @@ class GAParams:
         """
         preset: dict[str, object] = {"population": 200, "initial_population": 1000,
                                      "mu": 20, "lambda_": 200, "generations": 60,
-                                     "stop_generations": 30, "mutpb": 1.0, "swap_pb": 0.5}
+                                     "stop_generations": 30, "mutpb": 1.0, "swap_pb": 0.5,
+                                     "local_moves": 45, "repair_budget": 5}
         return cls(**{**preset, **changes})
 
     def __post_init__(self) -> None:
@@ -108,6 +123,11 @@ class GAParams:
             raise ValueError(f"GAParams.mu ({self.mu}) exceeds population ({self.population})")
         if self.lambda_ <= self.mu:
             raise ValueError(f"GAParams.lambda_ ({self.lambda_}) must exceed mu ({self.mu})")
+        if self.repair_budget is not None and self.repair_budget < 0:
+            raise ValueError(f"GAParams.repair_budget must be >= 0 or None, not "
+                             f"{self.repair_budget}")
+        if self.local_moves < 0:
+            raise ValueError(f"GAParams.local_moves must be >= 0, not {self.local_moves}")
         if self.generations < 0 or self.stop_generations < 1:
             raise ValueError("GAParams.generations must be >= 0 and stop_generations >= 1")
         for name in ("cxpb", "mutpb", "swap_pb"):
@@ -141,8 +161,9 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
     params, **overrides
         `GAParams`, or its fields as keywords (``population=200``), or both (keywords win).
     repair
-        ``repair(instance, plan) -> Plan | None``, called on every infeasible decoded plan
-        (see `mpp.ga.fitness`); e.g. the CP-SAT completion oracle.
+        ``repair(instance, plan) -> Plan | None``, called on the infeasible decoded plans
+        of new chromosomes, at most ``repair_budget`` a generation (fewest violations
+        first; see `mpp.ga.fitness`), in this process; e.g. the CP-SAT completion oracle.
     polish
         ``polish(instance, plan) -> Plan | None``, called once on each plan of the final
         front; feasible answers join the front, which is then filtered again.
@@ -153,10 +174,14 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
         How fitness is mapped over new chromosomes: the builtin ``map`` (default) or a
         `ProcessMap`.
     initial
-        Plans to seed the initial population with (encoded; they replace random ones).
+        Plans to seed the initial population with (encoded; they replace random ones
+        and are judged first, so a time limit never drops them).
     time_limit
         Seconds; the run stops at the end of the first generation that passes it (None:
-        no limit). A time limit makes a run depend on the machine's speed.
+        no limit). Within that generation, judging stops after the chunk (`CHUNK`
+        chromosomes) that passes it and repair after the call that does, so a run ends
+        at most about one chunk and one repair call late. A time limit makes a run
+        depend on the machine's speed.
     progress
         Called with each generation's `GenerationStats` row (generation 0 included).
 
@@ -194,6 +219,7 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
                                 right_shift=p.right_shift, penalty=p.penalty)
     space = fitness.space
     run = _Run(fitness, fitness_class(len(objectives)), map_fn or map, p)
+    search = ParetoLocalSearch(fitness.decoder)
     stats = Statistics()
     pop: list[Chromosome] = []
     unchanged, converged, interrupted, timed_out, gen = 0, False, False, False, 0
@@ -201,9 +227,9 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
         size = p.initial_population or p.population
         initial_pop = [space.encode(plan) for plan in initial][:size]
         initial_pop += [space.random(rng) for _ in range(size - len(initial_pop))]
-        evaluations = run.evaluate(initial_pop)
-        pop = initial_pop if size == p.population else sel_nsga2(initial_pop, p.population,
-                                                                 p.nd)
+        initial_pop, evaluations = run.evaluate(initial_pop, deadline)
+        pop = initial_pop if len(initial_pop) <= p.population \
+            else sel_nsga2(initial_pop, p.population, p.nd)
         front = _front_keys(pop, run)
         _record(stats, run.stats(0, evaluations, pop, front, exact_arr, started), progress)
         n_children = p.lambda_ - p.mu
@@ -212,8 +238,10 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
                 timed_out, gen = True, gen - 1
                 break
             parents = sel_nsga2(pop, p.mu, p.nd)
+            neighbours = search.step(_front_members(pop, run), min(p.local_moves, n_children),
+                                     run.cache.__contains__, rng) if p.local_moves else []
             children: list[Chromosome] = []
-            while len(children) < n_children:
+            while len(children) < n_children - len(neighbours):
                 a, b = (c.copy() for c in sel_roulette_ranked(parents, 2, rng))
                 if rng.random() < p.cxpb:
                     cx_chromosome(a, b, rng)
@@ -224,9 +252,13 @@ def nsga2(instance: Instance, objectives: Sequence[str], *, seed: int = 0,
                         mut_swap_uavs(child, space, rng)
                     del child.fitness.values
                 children.extend((a, b))
-            children = children[:n_children]
-            evaluations = run.evaluate(children)
-            pop = sel_nsga2(pop + children, p.population, p.nd)
+            children = children[:n_children - len(neighbours)]
+            evaluated, evaluations = run.evaluate(children + neighbours, deadline)
+            done = {id(ind) for ind in evaluated}
+            children = [c for c in children if id(c) in done]
+            neighbours = [c for c in neighbours if id(c) in done]
+            pop = sel_nsga2(pop + children + _improving(neighbours, front, run), p.population,
+                            p.nd)
             new_front = _front_keys(pop, run)
             unchanged = unchanged + 1 if new_front and new_front == front else 0
             front = new_front
@@ -284,11 +316,24 @@ class _Run:
         self.fitness_cls = fitness_cls
         self.map_fn = map_fn
         self.params = params
+        self.judge = ChromosomeFitness(fitness.instance, fitness.objectives,
+                                       right_shift=fitness.decoder.right_shift,
+                                       penalty=fitness.penalty)
+        """The fitness without repair: what ``map_fn`` runs (picklable)."""
         self.cache: OrderedDict[tuple, Outcome] = OrderedDict()
         self.total = 0
+        self.repairs = 0
 
-    def evaluate(self, individuals: list[Chromosome]) -> int:
-        """Give every individual its fitness; returns how many were newly evaluated."""
+    def evaluate(self, individuals: list[Chromosome], deadline: float | None = None
+                 ) -> tuple[list[Chromosome], int]:
+        """Give the individuals their fitness; returns those evaluated and how many
+        chromosomes were new.
+
+        New chromosomes are judged (``map_fn``) in chunks of `CHUNK` while ``deadline``
+        (a `time.perf_counter` value) has not passed, at least one chunk; without a
+        deadline all at once. Then up to ``repair_budget`` of the new infeasible ones,
+        fewest violations first, go to the repair hook, one by one until the deadline.
+        """
         keys = [ind.key() for ind in individuals]
         found: dict[tuple, Outcome] = {}
         todo: dict[tuple, Chromosome] = {}
@@ -302,13 +347,26 @@ class _Run:
                 todo[key] = Chromosome(list(ind.uavs), list(ind.order), list(ind.gcs),
                                        list(ind.profiles), list(ind.sensors),
                                        list(ind.returns))
-        for key, outcome in zip(todo, self.map_fn(self.fitness, list(todo.values())),
-                                strict=True):
-            found[key] = self.cache[key] = outcome
+        pending = list(todo.items())
+        step = len(pending) if deadline is None else CHUNK
+        judged: list[tuple[tuple, Chromosome]] = []
+        while pending and (not judged or deadline is None
+                           or time.perf_counter() < deadline):
+            chunk, pending = pending[:step], pending[step:]
+            for (key, _), outcome in zip(chunk, self.map_fn(self.judge, [c for _, c in chunk]),
+                                          strict=True):
+                found[key] = outcome
+            judged += chunk
+        self._repair(judged, found, deadline)
+        for key, _ in judged:
+            self.cache[key] = found[key]
         while len(self.cache) > self.params.cache_size:
             self.cache.popitem(last=False)
+        done = []
         for ind, key in zip(individuals, keys, strict=True):
-            outcome = found[key]
+            outcome = found.get(key)
+            if outcome is None:
+                continue
             if self.params.lamarckian and outcome.genes is not None:
                 g = outcome.genes
                 ind.uavs, ind.order, ind.gcs = list(g.uavs), list(g.order), list(g.gcs)
@@ -318,8 +376,26 @@ class _Run:
                 ind.fitness = self.fitness_cls()
             ind.fitness.values = outcome.values
             ind.fitness.outcome = outcome
-        self.total += len(todo)
-        return len(todo)
+            done.append(ind)
+        self.total += len(judged)
+        return done, len(judged)
+
+    def _repair(self, judged: list[tuple[tuple, Chromosome]], found: dict[tuple, Outcome],
+                deadline: float | None) -> None:
+        """Repair the budgeted share of the infeasible ``judged`` chromosomes in place in
+        ``found`` (fewest violations first, ties in order)."""
+        if self.fitness.repair is None:
+            return
+        broken = sorted((kc for kc in judged if not found[kc[0]].feasible),
+                        key=lambda kc: found[kc[0]].violations)
+        budget = self.params.repair_budget
+        for key, ch in broken if budget is None else broken[:budget]:
+            if deadline is not None and time.perf_counter() >= deadline:
+                break
+            self.repairs += 1
+            outcome = self.fitness.repaired(ch)
+            if outcome is not None:
+                found[key] = outcome
 
     @staticmethod
     def outcome(ind: Chromosome) -> Outcome:
@@ -357,6 +433,24 @@ def _nondominated(points: list[tuple[float, ...]]) -> list[int]:
             keep.append(i)
             seen.add(pt)
     return keep
+
+
+def _front_members(pop: list[Chromosome], run: _Run) -> list[Chromosome]:
+    """The population's feasible non-dominated individuals (first of equal points),
+    sorted by objective vector."""
+    feasible = [ind for ind in pop if run.outcome(ind).feasible]
+    if not feasible:
+        return []
+    keep = _nondominated([tuple(ind.fitness.values) for ind in feasible])
+    return sorted((feasible[i] for i in keep), key=lambda ind: tuple(ind.fitness.values))
+
+
+def _improving(candidates: list[Chromosome], front: frozenset[tuple[float, ...]],
+               run: _Run) -> list[Chromosome]:
+    """The feasible ``candidates`` that no point of ``front`` weakly dominates."""
+    return [c for c in candidates if run.outcome(c).feasible
+            and not any(all(f <= v for f, v in zip(pt, c.fitness.values, strict=True))
+                        for pt in front)]
 
 
 def _front_keys(pop: list[Chromosome], run: _Run) -> frozenset[tuple[float, ...]]:
