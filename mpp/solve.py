@@ -32,7 +32,8 @@ EXACT_SHARE = 0.5
 
 def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makespan_h"), *,
           method: str = "auto", time_limit: float = 60.0, seed: int = 0,
-          on_point: Callable | None = None, on_generation: Callable | None = None,
+          max_subsolves: int | None = None, on_point: Callable | None = None,
+          on_generation: Callable | None = None,
           on_progress: Callable[[int, list[tuple[float, ...]]], None] | None = None) -> Front:
     """The Pareto front of ``instance`` within ``time_limit`` seconds in all.
 
@@ -41,7 +42,8 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
     ``ga``: the MOGA-CSP seeded with the regret-insertion plans.
     ``auto``: up to `EXACT_MAX_TASKS` tasks the exact front, if it is proven within
     `EXACT_SHARE` of the budget; otherwise (and beyond that size) the hybrid for the
-    rest of the budget, seeded with the exact points found.
+    rest of the budget, seeded with the exact points found. ``max_subsolves`` caps the
+    exact attempt's CP-SAT sub-solves (a budget independent of the machine's speed).
 
     Raises `NoPlanError` when no feasible plan was found, `InfeasibleError` when the
     mission is proven to have none.
@@ -60,7 +62,7 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
     if method == "exact" or (method == "auto" and len(instance.tasks) <= EXACT_MAX_TASKS):
         share = 1.0 if method == "exact" else EXACT_SHARE
         exact = exact_front(instance, objectives, time_limit=share * time_limit,
-                            on_point=on_point)
+                            max_subsolves=max_subsolves, on_point=on_point)
         if method == "exact" or exact.exact:
             return _found(exact, time_limit)
     rest = max(0.0, time_limit - (time.monotonic() - started))

@@ -1,12 +1,15 @@
 """`mpp solve`: the main job writes a complete output folder, or nothing."""
 
+import json
 from pathlib import Path
 
 import pytest
+from foundation_support import tiny_dict
 
 import mpp.mobb
 import mpp.plotting
 from mpp.cli import main
+from mpp.errors import NoPlanError
 from mpp.io import load_front, load_instance
 from mpp.solve import solve, write_solution
 
@@ -39,27 +42,40 @@ def test_existing_folder_is_kept_without_force(tmp_path):
     assert (out / "mine.txt").read_text() == "mine"
 
 
-def test_auto_falls_back_to_the_heuristic_when_the_exact_front_is_not_proven(monkeypatch):
+def test_auto_falls_back_to_the_heuristic_when_the_exact_front_is_not_proven():
     """When the exact front stops unproven (here after one sub-solve, a budget that does
     not depend on the machine's speed, unlike a time limit too short to prove 4d), auto
     returns the heuristic-completed, inexact front, which keeps the exact point or
     beats it."""
     instance = load_instance(ROOT / "instances/1.json")
-    real = mpp.mobb.exact_front
-
-    def one_subsolve(*args, **kwargs):
-        kwargs.pop("time_limit", None)
-        return real(*args, **kwargs, max_subsolves=1)
-
-    monkeypatch.setattr(mpp.mobb, "exact_front", one_subsolve)
-    exact = one_subsolve(instance, ("distance_nm", "makespan_h"))
+    exact = mpp.mobb.exact_front(instance, ("distance_nm", "makespan_h"), max_subsolves=1)
     assert not exact.exact and len(exact) == 1
-    front = solve(instance, method="auto", time_limit=1.0, seed=1)
+    front = solve(instance, method="auto", time_limit=1.0, seed=1, max_subsolves=1)
     assert not front.exact and front.method == "exact+lns"
     assert front.stats["exact_points"] == 1 and front.stats["exact_subsolves"] == 1
     assert any(all(p <= e + 1e-9 * max(1.0, e) for p, e in zip(point, exact.points[0],
                                                                 strict=True))
                for point in front.points)
+
+
+def test_a_mission_without_a_plan_is_no_success(tmp_path, capsys):
+    """Cyclic ``before`` relations load, but no plan exists: the heuristic finds none
+    and says so (`NoPlanError`; on the CLI one line, exit 1, no output folder), never
+    an empty front reported as success."""
+    data = tiny_dict()
+    for task in data["tasks"]:
+        del task["window"]
+        task["duration_h"] = 0.5
+    data["dependencies"] = [{"type": "before", "a": "t1", "b": "t2"},
+                            {"type": "before", "a": "t2", "b": "t1"}]
+    path = tmp_path / "cyclic.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(NoPlanError):
+        solve(load_instance(path), method="hybrid", time_limit=0.5)
+    out = tmp_path / "none"
+    assert main(["solve", str(path), "--method", "hybrid", "--time-limit", "0.5",
+                 "-o", str(out)]) == 1
+    assert "no plan" in capsys.readouterr().out and not out.exists()
 
 
 def test_a_failure_while_writing_leaves_no_folder(tmp_path, monkeypatch):
