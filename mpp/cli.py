@@ -53,7 +53,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("instance")
     p.add_argument("--objectives", default="distance_nm,makespan_h",
                    help="comma-separated objectives (default: distance_nm,makespan_h)")
-    p.add_argument("--method", choices=("exact", "ga"), default="exact")
+    p.add_argument("--method", choices=("exact", "hybrid", "ga"), default="exact",
+                   help="exact (CP-SAT epsilon-constraint), hybrid (regret insertion and "
+                        "large-neighbourhood search, 60 s unless --time-limit) or ga")
     p.add_argument("--time-limit", type=float, default=None, metavar="S")
     p.add_argument("--workers", type=int, default=None, help="CP-SAT workers per solve")
     p.add_argument("--seed", type=int, default=0, help="GA seed")
@@ -214,6 +216,8 @@ def _front(args: argparse.Namespace) -> int:
     _refuse_existing(args.output, args.force)
     if args.method == "exact":
         front = _exact(instance, objectives, args)
+    elif args.method == "hybrid":
+        front = _hybrid(instance, objectives, args)
     else:
         front = _ga(instance, objectives, args)
     print(format_front(front))
@@ -232,6 +236,27 @@ def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Names
 
     return exact_front(instance, objectives, time_limit=args.time_limit, workers=args.workers,
                        on_point=progress)
+
+
+def _hybrid(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
+    from mpp.heuristic import lns_front
+
+    front, _ = lns_front(instance, objectives, time_limit=args.time_limit or 60.0,
+                         seed=args.seed, progress=_search_progress(objectives))
+    if not len(front):
+        raise NoPlanError(f"no feasible plan found within {args.time_limit or 60.0:g} s")
+    return front
+
+
+def _search_progress(objectives: tuple[str, ...]):
+    """A progress printer for the large-neighbourhood search (stderr)."""
+
+    def show(steps: int, points: list) -> None:
+        best = min(p[0] for p in points) if points else float("nan")
+        print(f"  search: {steps} steps, front {len(points)}, best {objectives[0]} "
+              f"{best:.4f}", file=sys.stderr, flush=True)
+
+    return show
 
 
 def _ga(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
@@ -280,16 +305,11 @@ def _solve(args: argparse.Namespace) -> int:
         print(f"  GA generation {row.generation}: front {row.front_size}, "
               f"{row.evaluations} evaluations", file=sys.stderr, flush=True)
 
-    def on_progress(steps: int, points: list) -> None:
-        best = min(p[0] for p in points) if points else float("nan")
-        print(f"  search: {steps} steps, front {len(points)}, best {objectives[0]} "
-              f"{best:.4f}", file=sys.stderr, flush=True)
-
     print(f"solving {instance.name} ({args.method}, objectives {', '.join(objectives)}, "
           f"{args.time_limit:g} s)", file=sys.stderr, flush=True)
     front = solve(instance, objectives, method=args.method, time_limit=args.time_limit,
                   seed=args.seed, on_point=on_point, on_generation=on_generation,
-                  on_progress=on_progress)
+                  on_progress=_search_progress(objectives))
     print(format_front(front))
     if not front.exact:
         print("(heuristic: not proven Pareto-optimal)")
