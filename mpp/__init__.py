@@ -9,11 +9,12 @@ The public API, one import away::
 """
 
 from mpp.cp import optimize
-from mpp.errors import InfeasibleError, InstanceError, MppError, PlanError
+from mpp.errors import InfeasibleError, InstanceError, MppError, NoPlanError, PlanError
 from mpp.evaluate import Evaluation, Violation, evaluate
 from mpp.front import Front
 from mpp.ga import nsga2
 from mpp.generator import generate
+from mpp.heuristic import construct, lns_front
 from mpp.io import load_front, load_instance, load_plan, save_front, save_plan
 from mpp.mobb import exact_front
 from mpp.model import OBJECTIVES, Instance, Plan
@@ -23,7 +24,7 @@ load = load_instance
 
 __all__ = [
     "OBJECTIVES", "Evaluation", "Front", "InfeasibleError", "Instance", "InstanceError",
-    "MppError", "Plan", "PlanError", "Violation", "evaluate", "exact_front", "generate", "load",
-    "load_front", "load_instance", "load_plan", "nsga2", "optimize", "save_front",
-    "save_plan", "solve", "write_solution",
+    "MppError", "NoPlanError", "Plan", "PlanError", "Violation", "construct", "evaluate",
+    "exact_front", "generate", "lns_front", "load", "load_front", "load_instance",
+    "load_plan", "nsga2", "optimize", "save_front", "save_plan", "solve", "write_solution",
 ]
