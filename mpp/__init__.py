@@ -9,7 +9,14 @@ The public API, one import away::
 """
 
 from mpp.cp import optimize
-from mpp.errors import InfeasibleError, InstanceError, MppError, NoPlanError, PlanError
+from mpp.errors import (
+    InfeasibleError,
+    InstanceError,
+    MppError,
+    NoPlanError,
+    OutputError,
+    PlanError,
+)
 from mpp.evaluate import Evaluation, Violation, evaluate
 from mpp.front import Front
 from mpp.ga import nsga2
@@ -24,7 +31,7 @@ load = load_instance
 
 __all__ = [
     "OBJECTIVES", "Evaluation", "Front", "InfeasibleError", "Instance", "InstanceError",
-    "MppError", "NoPlanError", "Plan", "PlanError", "Violation", "construct", "evaluate",
-    "exact_front", "generate", "lns_front", "load", "load_front", "load_instance",
+    "MppError", "NoPlanError", "OutputError", "Plan", "PlanError", "Violation", "construct",
+    "evaluate", "exact_front", "generate", "lns_front", "load", "load_front", "load_instance",
     "load_plan", "nsga2", "optimize", "save_front", "save_plan", "solve", "write_solution",
 ]

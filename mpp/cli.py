@@ -12,6 +12,7 @@ from mpp.errors import InfeasibleError, MppError, NoPlanError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.io import load_instance, load_plan
 from mpp.model import OBJECTIVES, Instance
+from mpp.output import check_file, check_folder
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
@@ -154,12 +155,6 @@ def _evaluate(args: argparse.Namespace) -> int:
     return EXIT_OK if verdict.feasible else EXIT_INFEASIBLE
 
 
-def _refuse_existing(path: str | Path | None, force: bool) -> None:
-    """Stop before any work when the output exists and ``--force`` was not given."""
-    if path is not None and not force and Path(path).exists():
-        raise MppError(f"{path}: exists already (use --force to overwrite)")
-
-
 def _parse_bounds(items: list[str]) -> dict[str, float]:
     bounds = {}
     for item in items:
@@ -180,7 +175,8 @@ def _optimize(args: argparse.Namespace) -> int:
 
     instance = load_instance(args.instance)
     bounds = _parse_bounds(args.bound)
-    _refuse_existing(args.output, args.force)
+    if args.output:
+        check_file(args.output, force=args.force)  # before any work
     result = optimize(instance, args.objective, bounds, time_limit=args.time_limit,
                       workers=args.workers)
     if result.plan is None:
@@ -213,7 +209,8 @@ def _front(args: argparse.Namespace) -> int:
 
     instance = load_instance(args.instance)
     objectives = _objective_list(args.objectives)
-    _refuse_existing(args.output, args.force)
+    if args.output:
+        check_file(args.output, force=args.force)  # before any work
     if args.method == "exact":
         front = _exact(instance, objectives, args)
     elif args.method == "hybrid":
@@ -295,7 +292,7 @@ def _solve(args: argparse.Namespace) -> int:
     instance = load_instance(args.instance)
     objectives = _objective_list(args.objectives)
     target = Path(args.output or Path("out") / instance.name)
-    _refuse_existing(target, args.force)
+    check_folder(target, force=args.force)  # before any work
 
     def on_point(result) -> None:
         values = ", ".join(f"{n}={result.objectives[n]:.3f}" for n in objectives)
@@ -322,8 +319,9 @@ def _generate(args: argparse.Namespace) -> int:
     from mpp.generator import generate
     from mpp.io import write_json
 
-    for path in (args.output, args.plan):
-        _refuse_existing(path, args.force)
+    for path in (args.output, args.plan):  # before any work
+        if path:
+            check_file(path, force=args.force)
     mission = generate(args.tasks, args.uavs, args.gcss, args.nfzs,
                        fixed_share=args.fixed_share, dependencies=args.dependencies,
                        seed=args.seed)
@@ -364,14 +362,10 @@ def _export(args: argparse.Namespace) -> int:
                   f"({len(verdict.violations)} violation(s); first: {verdict.violations[0]})")
             return EXIT_INFEASIBLE
         folder = Path(args.output or ".")
-        if folder.exists() and not folder.is_dir():
-            raise MppError(f"{folder}: not a directory (qgc writes one file per UAV)")
         outputs = {folder / f"{stem}-{u}.plan": plan_to_qgc(instance, plan, u)
                    for u in verdict.timelines}
-    if not args.force:
-        for path in outputs:
-            if path.exists():
-                raise MppError(f"{path}: exists already (use --force to overwrite)")
+    for path in outputs:  # all refusals before the first file is written
+        check_file(path, force=args.force)
     for path, data in outputs.items():
         write_json(path, data, force=True)
         print(path)

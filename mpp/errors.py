@@ -19,3 +19,7 @@ class InfeasibleError(MppError):
 
 class NoPlanError(MppError):
     """No feasible plan was found within the budget (which proves nothing)."""
+
+
+class OutputError(MppError):
+    """An output file or folder cannot be written, or writing it would lose what is there."""

@@ -11,7 +11,6 @@ import copy
 import json
 import math
 import os
-import tempfile
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -41,6 +40,7 @@ from mpp.model import (
     Uav,
     UavPlan,
 )
+from mpp.output import atomic_file
 
 INSTANCE_FORMAT = "mpp-instance/1"
 PLAN_FORMAT = "mpp-plan/1"
@@ -68,20 +68,13 @@ def _reject_constant(name: str) -> Any:
 
 
 def write_json(path: str | os.PathLike, data: Any, *, force: bool = True) -> None:
-    """Write ``data`` as JSON to ``path`` atomically; refuse to overwrite unless ``force``."""
-    path = Path(path)
-    if not force and path.exists():
-        raise MppError(f"{path}: exists already (use --force to overwrite)")
+    """Write ``data`` as JSON to ``path`` atomically; refuse to overwrite unless ``force``.
+
+    Bad paths and failing writes raise one `OutputError` line (`mpp.output.atomic_file`).
+    """
     text = json.dumps(data, indent=1, allow_nan=False) + "\n"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as out:
-            out.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_file(path, force=force) as tmp:
+        tmp.write_text(text, encoding="utf-8")
 
 
 def load_instance(path: str | os.PathLike) -> Instance:

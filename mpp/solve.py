@@ -1,26 +1,23 @@
-"""The planner's main job: the best front a time budget allows, and its output folder.
+"""The planner's main job: the best front a time budget allows.
 
 `solve` picks by size: the exact front where it can be proven, otherwise the hybrid
 heuristic (regret insertion and large-neighbourhood search), seeded with the exact
 points found, for the rest of the budget.
-`write_solution` writes the front, one plan file per point, pictures and exports into a
-folder, atomically: everything goes to a temporary folder renamed into place.
+`write_solution` (in `mpp.solution`, re-exported here) writes its output folder.
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import replace
-from pathlib import Path
 
 from mpp.errors import MppError, NoPlanError
 from mpp.front import Front
-from mpp.io import plan_to_dict, save_front, write_json
 from mpp.model import FrozenMap, Instance
+from mpp.solution import write_solution
+
+__all__ = ["EXACT_MAX_TASKS", "EXACT_SHARE", "METHODS", "solve", "write_solution"]
 
 METHODS = ("auto", "exact", "hybrid", "ga")
 EXACT_MAX_TASKS = 12
@@ -87,49 +84,3 @@ def _found(front: Front, time_limit: float) -> Front:
                           "(this does not prove the mission infeasible: try a longer "
                           "--time-limit)")
     return front
-
-
-def write_solution(instance: Instance, front: Front, directory: str | os.PathLike, *,
-                   force: bool = False, reference: Front | None = None) -> list[Path]:
-    """Write ``front`` into ``directory``: ``front.json``, ``plans/NN.json``, and per plan
-    a picture (map and Gantt chart), a GeoJSON file and QGroundControl ``.plan`` files,
-    plus ``front.png`` for two objectives (against ``reference`` when given).
-
-    The folder appears complete or not at all; an existing one is replaced only with
-    ``force``. Returns the files written, relative to ``directory``.
-    """
-    from mpp.export import plan_to_geojson, plan_to_qgc
-    from mpp.plotting import plot_front, plot_plan, save_figure
-
-    target = Path(directory)
-    if target.exists() and not force:
-        raise MppError(f"{target}: exists already (use --force to replace it)")
-    target.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
-    try:
-        save_front(staging / "front.json", front, instance)
-        for k, plan in enumerate(front.plans, start=1):
-            stem = f"{k:02d}"
-            write_json(staging / "plans" / f"{stem}.json", plan_to_dict(plan, instance))
-            plot_plan(instance, plan, staging / "pictures" / f"plan-{stem}.png")
-            write_json(staging / "exports" / f"plan-{stem}.geojson",
-                       plan_to_geojson(instance, plan))
-            for uid, up in plan.uavs.items():
-                if up.sequence:
-                    write_json(staging / "exports" / f"plan-{stem}-{uid}.plan",
-                               plan_to_qgc(instance, plan, uid))
-        if len(front.objectives) == 2 and len(front):
-            import matplotlib.pyplot as plt
-
-            fig, ax = plt.subplots(figsize=(7, 5))
-            plot_front(front, reference, ax=ax)
-            save_figure(fig, staging / "pictures" / "front.png")
-            plt.close(fig)
-        written = sorted(p.relative_to(staging) for p in staging.rglob("*") if p.is_file())
-        if target.exists():
-            shutil.rmtree(target)
-        os.replace(staging, target)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
-    return written

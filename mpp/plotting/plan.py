@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from mpp.errors import MppError
 from mpp.export.route import timed_evaluation
 from mpp.model import Instance, Plan
+from mpp.output import atomic_file
 from mpp.plotting.gantt import plot_gantt
 from mpp.plotting.mission_map import plot_map
 
@@ -19,24 +18,15 @@ if TYPE_CHECKING:
 
 def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: float = 150,
                 force: bool = True) -> Path:
-    """Write ``fig`` to ``path`` atomically (a temporary file renamed into place).
+    """Write ``fig`` to ``path`` atomically (`mpp.output.atomic_file`).
 
     The format follows the suffix (``.png`` when there is none); an existing file is
     refused unless ``force``.
     """
     path = Path(path)
-    if not force and path.exists():
-        raise MppError(f"{path}: exists already (use --force to overwrite)")
     fmt = path.suffix.lstrip(".").lower() or "png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=f".{fmt}", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_file(path, force=force) as tmp:
         fig.savefig(tmp, format=fmt, dpi=dpi)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
     return path
 
 
