@@ -31,6 +31,7 @@ from mpp.errors import OutputError
 
 MANIFEST = ".mpp-output"
 OUTPUT_FORMAT = "mpp-output/1"
+_TAKEN = (errno.EEXIST, errno.ENOTEMPTY, errno.ENOTDIR, errno.EISDIR)  # rename: target there
 
 
 # ----------------------------------------------------------------------------- files
@@ -123,35 +124,16 @@ def check_folder(path: str | os.PathLike, *, force: bool) -> None:
         raise OutputError(f"{path}: is a symbolic link; give the folder it points to")
     if not stat.S_ISDIR(st.st_mode):
         raise OutputError(f"{path}: is a file, not a folder; give a folder name")
-    for folder in (target.parent, target):
-        if not os.access(folder, os.W_OK | os.X_OK):
-            raise OutputError(f"{folder}: folder not writable")
-    if not any(os.scandir(target)):
-        return
-    if not force:
-        raise OutputError(f"{path}: exists already (use --force to replace an mpp output "
-                          "folder)")
-    files = read_manifest(target)
-    if files is None:
-        raise OutputError(f"{path}: not empty and not an mpp output folder (no valid "
-                          f"{MANIFEST}); give a new or empty folder")
-    foreign = foreign_entries(target, files)
-    if foreign:
-        shown = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
-        one = len(foreign) == 1
-        raise OutputError(f"{path}: holds {len(foreign)} entr{'y' if one else 'ies'} mpp did "
-                          f"not write ({shown}); move {'it' if one else 'them'} out, or give "
-                          "another folder")
-    for folder, _, _ in os.walk(target):
-        if not os.access(folder, os.W_OK | os.X_OK):
-            raise OutputError(f"{folder}: folder not writable")
+    if not os.access(target.parent, os.W_OK | os.X_OK):
+        raise OutputError(f"{target.parent}: folder not writable")
+    _inspect(target, given, force=force)
 
 
 def read_manifest(folder: str | os.PathLike) -> dict[str, str] | None:
     """The files a sealed folder lists (relative POSIX path to SHA-256), or None when
     ``folder`` carries no valid manifest (absent, a link, malformed, unsafe paths)."""
     try:
-        data = json.loads(_read_nofollow(Path(folder) / MANIFEST))
+        data = json.loads(read_nofollow(Path(folder) / MANIFEST))
     except (OSError, ValueError):
         return None
     if not isinstance(data, dict) or data.get("format") != OUTPUT_FORMAT:
@@ -186,7 +168,14 @@ def foreign_entries(folder: str | os.PathLike, files: dict[str, str]) -> list[st
 
 def sha256(path: str | os.PathLike) -> str:
     """The SHA-256 of a file's bytes (hex), not following a link."""
-    return hashlib.sha256(_read_nofollow(Path(path))).hexdigest()
+    return hashlib.sha256(read_nofollow(Path(path))).hexdigest()
+
+
+def read_nofollow(path: str | os.PathLike) -> bytes:
+    """The bytes of the file ``path``; `OSError` if it is a link (never followed)."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
+    with os.fdopen(fd, "rb") as handle:
+        return handle.read()
 
 
 # -------------------------------------------------------------------------- internal
@@ -208,41 +197,95 @@ def _seal(staging: Path) -> list[str]:
 
 def _publish(staging: Path, target: Path, *, force: bool) -> None:
     """Rename ``staging`` onto ``target``, replacing an empty folder, or with ``force`` a
-    sealed one whose files alone are then removed. Another writer changing ``target``
-    meanwhile makes this fail cleanly, never mix the two."""
+    sealed one whose files alone are then removed. The old folder is moved aside before
+    it is inspected, so no other writer changes it under the inspection; another writer
+    changing ``target`` meanwhile makes this fail cleanly, never mix the two."""
     st = _lstat(target)
-    if st is not None and stat.S_ISDIR(st.st_mode) and not any(os.scandir(target)):
+    if st is not None and stat.S_ISDIR(st.st_mode) and _empty(target):
         st = None  # rename replaces an empty folder atomically
     if st is None:
         try:
             os.rename(staging, target)
         except OSError as exc:
-            if exc.errno in (errno.EEXIST, errno.ENOTEMPTY, errno.ENOTDIR, errno.EISDIR):
+            if exc.errno in _TAKEN:
                 raise _changed_meanwhile(target) from None
             raise
         return
-    check_folder(target, force=force)  # the folder may have changed during the run
+    if not force or not stat.S_ISDIR(st.st_mode):  # appeared, or became a file, meanwhile
+        check_folder(target, force=force)  # says why
+        raise _changed_meanwhile(target)
     aside = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".old", dir=target.parent))
     try:
         os.rename(target, aside)
     except FileNotFoundError:
         aside.rmdir()
         raise _changed_meanwhile(target) from None
-    files = read_manifest(aside)
-    if files is None or foreign_entries(aside, files):  # written into between check and move
-        with suppress(OSError):
+    try:
+        files = _inspect(aside, target, force=True)
+    except OutputError:
+        try:
             os.rename(aside, target)
-        raise _changed_meanwhile(target)
+        except OSError:
+            raise OutputError(f"{target}: changed by another process while mpp was writing; "
+                              f"the earlier folder is kept as {aside}") from None
+        raise
     try:
         os.rename(staging, target)
     except OSError as exc:
-        if exc.errno not in (errno.EEXIST, errno.ENOTEMPTY, errno.ENOTDIR, errno.EISDIR):
+        if exc.errno not in _TAKEN:
             with suppress(OSError):
                 os.rename(aside, target)
             raise
         _remove_listed(aside, files)  # another run's complete folder took its place
         raise _changed_meanwhile(target) from None
     _remove_listed(aside, files)
+
+
+def _inspect(folder: Path, shown: str | os.PathLike, *, force: bool) -> dict[str, str]:
+    """The manifest of ``folder`` (shown to the user as ``shown``), {} when it is empty;
+    raise `OutputError` unless it may be replaced: empty, or with ``force`` sealed and
+    holding only what mpp wrote, every folder in it writable.
+
+    Other mpp runs only ever rename whole folders, so a refusal while ``folder`` was
+    moved away or replaced is reported as that change, not as a flaw of either folder.
+    """
+    before = _lstat(folder)
+    if before is None:
+        raise _changed_meanwhile(Path(shown))
+    try:
+        return _inspect_in_place(folder, shown, force=force)
+    except (OutputError, FileNotFoundError):
+        now = _lstat(folder)
+        if now is None or not os.path.samestat(before, now):
+            raise _changed_meanwhile(Path(shown)) from None
+        raise
+
+
+def _inspect_in_place(folder: Path, shown: str | os.PathLike, *,
+                      force: bool) -> dict[str, str]:
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputError(f"{shown}: folder not writable")
+    if _empty(folder):
+        return {}
+    if not force:
+        raise OutputError(f"{shown}: exists already (use --force to replace an mpp output "
+                          "folder)")
+    files = read_manifest(folder)
+    if files is None:
+        raise OutputError(f"{shown}: not empty and not an mpp output folder (no valid "
+                          f"{MANIFEST}); give a new or empty folder")
+    foreign = foreign_entries(folder, files)
+    if foreign:
+        listed = ", ".join(foreign[:3]) + (", ..." if len(foreign) > 3 else "")
+        one = len(foreign) == 1
+        raise OutputError(f"{shown}: holds {len(foreign)} entr{'y' if one else 'ies'} mpp "
+                          f"did not write ({listed}); move {'it' if one else 'them'} out, "
+                          "or give another folder")
+    for sub, _, _ in os.walk(folder):
+        if not os.access(sub, os.W_OK | os.X_OK):
+            raise OutputError(f"{Path(shown) / Path(sub).relative_to(folder)}: "
+                              "folder not writable")
+    return files
 
 
 def _remove_listed(folder: Path, files: dict[str, str]) -> None:
@@ -270,17 +313,20 @@ def _walk(folder: Path, descend: Callable[[str], bool],
                 yield from _walk(Path(entry.path), descend, f"{rel}/")
 
 
+def _empty(folder: Path) -> bool:
+    """Whether ``folder`` holds nothing (or is gone, moved away by another run)."""
+    try:
+        with os.scandir(folder) as entries:
+            return next(entries, None) is None
+    except FileNotFoundError:
+        return True
+
+
 def _safe_relative(rel: object) -> bool:
     """Whether a manifest path stays inside its folder: relative, no ``.``/``..``."""
     if not isinstance(rel, str) or not rel or rel == MANIFEST or "\0" in rel:
         return False
     return all(part not in ("", ".", "..") for part in rel.split("/"))
-
-
-def _read_nofollow(path: Path) -> bytes:
-    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0))
-    with os.fdopen(fd, "rb") as handle:
-        return handle.read()
 
 
 def _lstat(path: Path) -> os.stat_result | None:
