@@ -207,3 +207,20 @@ def test_front_repair_runs_the_ga_with_the_cp_oracle(tmp_path, monkeypatch, caps
     front = load_front(out, instance)
     assert front.stats["repair"] is True and len(front) > 0
     assert all(evaluate(instance, p).feasible for p in front.plans)
+
+
+@pytest.mark.parametrize("command", [["front", "--method", "exact"],
+                                     ["optimize", "--objective", "distance_nm"]])
+def test_bad_output_files_are_refused_before_any_work(files, tmp_path, capsys, command):
+    """front and optimize -o: a folder, a path under a file, an existing file without
+    --force: exit 2, one line, before solving."""
+    (tmp_path / "dir").mkdir()
+    for out, force, message in ((tmp_path / "dir", ["--force"], "is a folder, not a file"),
+                                (Path(files[0]) / "x.json", [], "is not a folder"),
+                                (Path(files[0]), [], "exists already")):
+        argv = [command[0], files[0], *command[1:], "-o", str(out), *force]
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        one_line_error(err)
+        assert message in err
+    assert (tmp_path / "dir").is_dir() and not any((tmp_path / "dir").iterdir())

@@ -77,3 +77,34 @@ def test_infeasible_plan_qgc_exit_1(tmp_path, capsys):
     geo = tmp_path / "bad.geojson"
     assert main(["export", FIVE, str(bad), "--format", "geojson", "-o", str(geo)]) == 0
     assert json.loads(geo.read_text())["feasible"] is False
+
+
+def test_bad_output_paths_are_one_line_and_write_nothing(tmp_path, capsys):
+    """qgc into a file, geojson under a file, geojson onto a folder, a .plan name that is
+    a folder: exit 2, one line, nothing written (not even the other UAVs' files)."""
+    (tmp_path / "file").write_text("mine")
+    (tmp_path / "qgc" / "5-R1.plan").mkdir(parents=True)
+    cases = {("qgc", "file"): "file is not a folder",
+             ("geojson", "file/x.geojson"): "file is not a folder",
+             ("geojson", "qgc"): "is a folder, not a file",
+             ("qgc", "qgc"): "5-R1.plan: is a folder, not a file"}
+    for (fmt, out), message in cases.items():
+        argv = ["export", FIVE, PLAN, "--format", fmt, "-o", str(tmp_path / out), "--force"]
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and message in err[0], err
+    assert (tmp_path / "file").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["5-R1.plan", "file", "qgc"]
+
+
+def test_a_failing_write_is_one_line_and_leaves_no_temporary(tmp_path, capsys, monkeypatch):
+    """A full disk while writing the GeoJSON: exit 2, one line, no temporary file."""
+    def full(self, *args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(Path, "write_text", full)
+    out = tmp_path / "five.geojson"
+    assert main(["export", FIVE, PLAN, "--format", "geojson", "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "cannot write (No space left on device)" in err[0]
+    assert list(tmp_path.iterdir()) == []
