@@ -372,6 +372,47 @@ def test_another_run_taking_the_place_after_the_move_wins_whole(tmp_path, monkey
     assert leftovers(tmp_path, "out") == []
 
 
+def test_another_run_publishing_between_look_and_rename_wins_whole(tmp_path, monkeypatch):
+    """The target is absent when A looks, then B's folder appears before A's rename: A's
+    rename fails, A says so, B's folder stands whole and A's staging is gone."""
+    out = tmp_path / "out"
+    real, raced = os.rename, []
+
+    def rename_after_b(src, dst):
+        if not raced and str(src).endswith(".staging"):
+            raced.append(True)
+            write_folder(out, filler("b", ("b-only.txt",)))
+        real(src, dst)
+
+    monkeypatch.setattr(os, "rename", rename_after_b)
+    with pytest.raises(OutputError, match="changed by another process"):
+        write_folder(out, filler("a"))
+    monkeypatch.undo()
+    assert set(assert_complete(out)) == {"b-only.txt"}
+    assert leftovers(tmp_path, "out") == []
+
+
+def test_a_file_written_into_the_moved_folder_is_never_deleted(tmp_path, monkeypatch):
+    """A process holding the old folder open writes into it after its last inspection:
+    only the listed files are removed, so that file survives (in the moved-aside folder,
+    the one case that leaves it behind)."""
+    out = tmp_path / "out"
+    write_folder(out, filler("old"))
+    real = mpp.output._inspect
+
+    def inspect_then_write(folder, shown, *, force):
+        files = real(folder, shown, force=force)
+        if str(folder).endswith(".old"):
+            (folder / "late.txt").write_text("mine")
+        return files
+
+    monkeypatch.setattr(mpp.output, "_inspect", inspect_then_write)
+    write_folder(out, filler("new"), force=True)
+    assert (out / "a.txt").read_text() == "new"
+    [late] = list(tmp_path.glob(".out.*.old/late.txt"))
+    assert late.read_text() == "mine" and os.listdir(late.parent) == ["late.txt"]
+
+
 def _race(out: str, tag: str, barrier, results) -> None:
     """One of two processes writing ``out`` at the same moment."""
     barrier.wait()
