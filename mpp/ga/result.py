@@ -11,6 +11,7 @@ from dataclasses import astuple, dataclass, field, fields
 from pathlib import Path
 
 from mpp.front import Front
+from mpp.output import atomic_file
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,7 +56,8 @@ class Statistics:
         writer.writerows(astuple(r) for r in self.rows)
         text = buf.getvalue()
         if path is not None:
-            Path(path).write_text(text)
+            with atomic_file(path) as tmp:
+                tmp.write_text(text)
         return text
 
     @classmethod

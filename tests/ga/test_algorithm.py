@@ -86,7 +86,7 @@ def test_a_constrained_instance_becomes_feasible(allen) -> None:
     assert all(evaluate(allen[0], p).feasible for p in result.front.plans)
 
 
-def test_statistics_rows_and_csv_round_trip(tiny, tiny_run) -> None:
+def test_statistics_rows_and_csv_round_trip(tiny, tiny_run, tmp_path) -> None:
     """One statistics row per generation (plus generation 0) that survives CSV."""
     stats = tiny_run.statistics
     assert stats.column("generation") == list(range(tiny_run.generations + 1))
@@ -96,6 +96,10 @@ def test_statistics_rows_and_csv_round_trip(tiny, tiny_run) -> None:
     back = Statistics.from_csv(stats.to_csv())
     assert back.column("evaluations") == stats.column("evaluations")
     assert back.column("front_size") == stats.column("front_size")
+    stats.to_csv(tmp_path / "stats.csv")  # through a temporary file, renamed
+    assert Statistics.from_csv(tmp_path / "stats.csv").column("evaluations") == \
+        stats.column("evaluations")
+    assert [p.name for p in tmp_path.iterdir()] == ["stats.csv"]
 
 
 def test_hv_gap_is_zero_against_the_runs_own_front(tiny, tiny_run) -> None:
