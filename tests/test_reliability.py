@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from mpp.cli import main
+from mpp.errors import OutputError
 from mpp.io import load_front, load_instance, write_json
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -64,14 +65,15 @@ def test_failed_write_leaves_no_file(tmp_path):
 
 
 def test_failed_rename_leaves_no_temporary_file(tmp_path, monkeypatch):
-    """If the final rename fails (say, the disk is full), the temporary file is removed."""
+    """If the final rename fails (say, the disk is full), the temporary file is removed
+    and the failure is one `OutputError` line."""
     target = tmp_path / "out.json"
 
     def refuse(src, dst):
         raise OSError("no space left on device")
 
     monkeypatch.setattr(os, "replace", refuse)
-    with pytest.raises(OSError):
+    with pytest.raises(OutputError, match="out.json: cannot write"):
         write_json(target, {"fine": 1})
     assert os.listdir(tmp_path) == []
 
