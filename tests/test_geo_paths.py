@@ -119,7 +119,8 @@ def test_shortest_paths_match_reference(mission):
         got = shortest.path(i, j)
         if got != expected:
             assert polyline_nm(got) == pytest.approx(length[i, j], rel=REL)
-            assert all(reference_admissible(a, b, polygons) for a, b in zip(got, got[1:]))
+            assert all(reference_admissible(a, b, polygons)
+                       for a, b in zip(got, got[1:], strict=False))
         assert polyline_nm(got) == pytest.approx(shortest.length_nm[i, j], rel=REL, abs=1e-12)
 
 

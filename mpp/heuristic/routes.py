@@ -50,6 +50,21 @@ class Routes:
             raise ValueError("the fixed windows and Allen relations contradict each other")
         return routes
 
+    @classmethod
+    def from_plan(cls, tables: Tables, plan: Plan) -> Routes | None:
+        """The routes of ``plan`` (its sequences and profiles; each UAV uses its
+        `Tables.sensor`), or None if they cannot be timed."""
+        inst = tables.instance
+        routes = cls.empty(tables, 0)
+        for uid, up in plan.uavs.items():
+            u = inst.uav_index[uid]
+            names = [p[0] for p in tables.profiles[u]]
+            for pos, tid in enumerate(up.sequence):
+                routes.insert(inst.task_index[tid], u, pos,
+                              names.index(plan.tasks[tid].uavs[uid].profile))
+            routes.return_profile[u] = names.index(up.return_profile)
+        return routes if routes.retime() else None
+
     def copy(self) -> Routes:
         return Routes(self.tables, [list(s) for s in self.seq], dict(self.leg_profile),
                       list(self.return_profile), [list(c) for c in self.crew],

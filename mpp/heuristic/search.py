@@ -4,7 +4,8 @@ One run per weight vector (each objective alone, and mixes) keeps its own curren
 solution. A step removes a few related tasks (random, near in space, near in time, or a
 whole route) and reinserts them by regret insertion with noise (Ropke and Pisinger 2006);
 a candidate replaces the current one when its weighted value is within a shrinking
-threshold of it (record-to-record travel). Every feasible plan met, judged by
+threshold of it (record-to-record travel); a run that stops improving restarts from the
+archived plan best for its weights if that beats its own. Every feasible plan met, judged by
 `mpp.evaluate`, enters one archive of non-dominated plans: the front returned.
 """
 
@@ -26,6 +27,9 @@ PROFILE_MOVES = 0.2
 """Share of steps that change one flight profile instead of ruining and recreating."""
 FASTEST = 99
 """A profile index past every UAV's last: clamped, it means each UAV's fastest."""
+ADOPT_AFTER = 100
+"""A run that has not improved its best value for this many of its steps restarts from
+the archive's best plan for its weights, if that beats its current one."""
 DISTANCE_SHARE = 0.05
 """Weight of distance in every run's insertion cost, so routes stay sensible even when a
 run minimises makespan or the number of UAVs alone."""
@@ -56,6 +60,9 @@ class _Run:
     inserter: Inserter
     current: Routes
     value: float
+    best: float = float("inf")
+    stale: int = 0
+    """Steps since the run last improved on its best value."""
 
 
 def weight_vectors(objectives: Sequence[str]) -> list[dict[str, float]]:
@@ -139,6 +146,9 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
         if iterations is None and now >= deadline:
             break
         run = runs[done % len(runs)]
+        if run.stale >= ADOPT_AFTER:
+            _adopt(run, archive, tables, scales)
+            run.stale = 0
         share = done / iterations if iterations else (now - started) / max(time_limit, 1e-9)
         threshold = 0.02 * max(0.0, 1.0 - share)
         candidate = run.current.copy()
@@ -152,9 +162,13 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
                 run.inserter.run(candidate)
         if ok:
             value = _scalar(judged(candidate), run.weights, scales) + _penalty(candidate)
+            run.stale = 0 if value < run.best * (1 - 1e-9) else run.stale + 1
+            run.best = min(run.best, value)
             if value <= run.value * (1 + threshold):
                 run.current, run.value = candidate, value
                 accepted += 1
+        else:
+            run.stale += 1
         done += 1
         if progress and time.perf_counter() - last_report >= 1.0:
             progress(done, [v for v, _ in archive.entries])
@@ -166,6 +180,20 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
     front = Front.from_plans(instance.name, objectives, "lns", False, evaluated, stats,
                              seconds=seconds)
     return front, SearchStats(done, accepted, first_plan, seconds)
+
+
+def _adopt(run: _Run, archive: Archive, tables: Tables, scales: dict[str, float]) -> None:
+    """Restart ``run`` from the archived plan best for its weights, if that beats its
+    current solution (another run, or an ``initial`` plan, may have found it)."""
+    if not archive.entries:
+        return
+    value, plan = min(((_scalar(dict(zip(archive.objectives, v, strict=True)), run.weights,
+                                scales), p) for v, p in archive.entries),
+                      key=lambda x: x[0])
+    if value < run.value * (1 - 1e-9):
+        routes = Routes.from_plan(tables, plan)
+        if routes is not None:
+            run.current, run.value = routes, value
 
 
 def construct(instance: Instance, objective: str = "distance_nm") -> Plan | None:

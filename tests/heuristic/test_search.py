@@ -87,16 +87,7 @@ def test_the_search_guide_equals_the_judge(name):
     instance = load_instance(ROOT / "instances" / f"{name}.json")
     front, _ = lns_front(instance, PAIR, iterations=20, seed=2)
     plan = front.plans[-1]
-    tables = Tables.build(instance)
-    routes = Routes.empty(tables, 0)
-    for uid, up in plan.uavs.items():
-        u = instance.uav_index[uid]
-        names = [p[0] for p in tables.profiles[u]]
-        for pos, tid in enumerate(up.sequence):
-            t = instance.task_index[tid]
-            routes.insert(t, u, pos, names.index(plan.tasks[tid].uavs[uid].profile))
-        routes.return_profile[u] = names.index(up.return_profile)
-    assert routes.retime()
+    routes = Routes.from_plan(Tables.build(instance), plan)
     assert routes.plan() == plan
     verdict = evaluate(instance, plan)
     for objective, value in routes.objectives().items():
