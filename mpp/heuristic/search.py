@@ -16,6 +16,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from mpp.errors import MppError
 from mpp.evaluate import evaluate
 from mpp.front import Front, dominates
 from mpp.heuristic.insertion import Inserter, Weights
@@ -60,7 +61,7 @@ class _Run:
     inserter: Inserter
     current: Routes
     value: float
-    best: float = float("inf")
+    best: float
     stale: int = 0
     """Steps since the run last improved on its best value."""
 
@@ -102,7 +103,7 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
     objectives = tuple(objectives)
     for name in objectives:
         if name not in OBJECTIVES:
-            raise ValueError(f"unknown objective {name!r}")
+            raise MppError(f"unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
     started = time.perf_counter()
     deadline = started + time_limit
     rng = random.Random(seed)
@@ -137,7 +138,7 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
             scales = {o: max(abs(values[o]), 1e-9) for o in OBJECTIVES}
         value = _scalar(values, weights, scales) + _penalty(routes)
         runs.append(_Run(weights, _inserter(weights, scales, scale_nm, tables, rng), routes,
-                         value))
+                         value, value))
 
     done = accepted = 0
     last_report = time.perf_counter()
