@@ -17,9 +17,6 @@ from mpp.heuristic.tables import Tables
 from mpp.model import Assignment, FrozenMap, Plan, TaskPlan, UavPlan
 from mpp.stn import ORIGIN, Network
 
-EPS_H = 1e-7
-"""Slack, in hours, under which timing comparisons count as equal."""
-
 
 @dataclass
 class Routes:
