@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from enum import Enum
 
@@ -72,6 +72,26 @@ def configure(solver: cp_model.CpSolver, workers: int | None,
         solver.parameters.max_time_in_seconds = max(0.01, time_limit)
 
 
+OnSolution = Callable[[float, float], None]
+"""``on_solution(seconds, value)``: called at each improving CP-SAT solution of the first
+objective, with the seconds since the solve began and the solution's value in the
+objective's unit (the CP value, at most the model's resolution above `evaluate`'s)."""
+
+
+class _Reporter(cp_model.CpSolverSolutionCallback):
+    """Passes each CP-SAT solution's objective value on to an `OnSolution` hook."""
+
+    def __init__(self, expression: cp_model.LinearExprT, unit: float, began: float,
+                 on_solution: OnSolution) -> None:
+        super().__init__()
+        self._expression, self._unit, self._began = expression, unit, began
+        self._on_solution = on_solution
+
+    def on_solution_callback(self) -> None:
+        self._on_solution(time.perf_counter() - self._began,
+                          self.value(self._expression) * self._unit)
+
+
 class Solver:
     """Solves one `MissionModel` repeatedly, each time on a clone with extra bounds."""
 
@@ -82,11 +102,13 @@ class Solver:
     def solve(self, objective: Sequence[str], bounds: Mapping[str, int] | None = None, *,
               time_limit: float | None = None, workers: int | None = None,
               hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = (),
-              tie: float = 0.0, complete_hint: bool = False) -> Result:
+              tie: float = 0.0, complete_hint: bool = False,
+              on_solution: OnSolution | None = None) -> Result:
         """Minimise ``objective`` lexicographically under CP-unit ``bounds``; the later
         stages keep the first objective within ``tie`` (relative) of its optimum, so that
         rounding noise in it cannot cost the next one (repeat the first objective at the
-        end to take its best value among those)."""
+        end to take its best value among those). ``on_solution`` hears of each solution of
+        the first stage."""
         began = time.perf_counter()
         objective = tuple(objective)
         for name in objective + tuple(bounds or ()):
@@ -111,7 +133,9 @@ class Solver:
                 remaining = time_limit - (time.perf_counter() - began)
                 solver.parameters.max_time_in_seconds = max(0.01, remaining)
             model.minimize(mm.objective[name])
-            status = solver.solve(model)
+            reporter = None if on_solution is None or k > 0 else _Reporter(
+                mm.objective[name], mm.unit[name], began, on_solution)
+            status = solver.solve(model, reporter)
             if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 break
             values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
@@ -257,10 +281,12 @@ class Solver:
 
 def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping[str, float]
              | None = None, *, time_limit: float | None = None, workers: int | None = None,
-             hint: Plan | None = None) -> Result:
+             hint: Plan | None = None, on_solution: OnSolution | None = None) -> Result:
     """The best plan for ``objective`` (a name or a lexicographic list of names), with
     every objective in ``bounds`` at most its value; the plan is checked by `evaluate`.
-    Without a ``hint``, the regret-insertion plan for the first objective is the hint."""
+    Without a ``hint``, the regret-insertion plan for the first objective is the hint.
+    ``on_solution(seconds, value)`` is called at each CP-SAT solution of the first
+    objective (seconds since the model was built)."""
     from mpp.cp.explain import explain_infeasibility
     from mpp.heuristic import construct
 
@@ -273,7 +299,7 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
     solver = Solver(instance)
     units = {n: solver.mission.to_units(n, v) for n, v in (bounds or {}).items()}
     result = solver.solve(names, units, time_limit=time_limit, workers=workers, hint=hint,
-                          complete_hint=True)
+                          complete_hint=True, on_solution=on_solution)
     if result.status == Status.INFEASIBLE and not bounds:
         explain_infeasibility(instance, time_limit=time_limit)
     return result

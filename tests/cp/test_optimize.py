@@ -102,3 +102,17 @@ def test_infeasible_core_names_the_capacity():
     assert core and any("GCS G1" in group for group in core)
     with pytest.raises(InfeasibleError, match="GCS G1"):
         optimize(inst, "makespan_h")
+
+
+def test_on_solution_reports_each_improvement_of_the_first_objective():
+    """The hook hears improving values in order, the last being the optimum's CP value;
+    the later lexicographic stage (makespan) reports nothing."""
+    heard = []
+    result = optimize(instance("4e"), ["distance_nm", "makespan_h"], time_limit=60,
+                      on_solution=lambda seconds, value: heard.append((seconds, value)))
+    assert result.status == Status.OPTIMAL and heard
+    seconds, values = zip(*heard, strict=True)
+    assert list(seconds) == sorted(seconds) and seconds[-1] <= result.seconds
+    assert all(a >= b for a, b in zip(values, values[1:]))
+    assert values[-1] == pytest.approx(result.cp_values["distance_nm"]
+                                       * Solver(instance("4e")).mission.unit["distance_nm"])
