@@ -13,6 +13,7 @@ import argparse
 import json
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 from mpp.generator import generate
@@ -23,6 +24,13 @@ LADDER = ROOT / "instances" / "ladder"
 SIZES = ((6, 4, 2, 2), (12, 6, 3, 4), (25, 10, 4, 8), (50, 20, 5, 10), (100, 30, 6, 20))
 """(tasks, UAVs, GCSs, NFZs) of each rung."""
 SEEDS = (1, 2, 3)
+
+
+def ladder_missions(sizes: Sequence[int] | None = None, seeds: Sequence[int] | None = None
+                    ) -> list[Path]:
+    """The ladder's instance files by size then seed, optionally only some of them."""
+    return [LADDER / f"t{tasks}_s{seed}.json" for tasks, *_ in SIZES for seed in SEEDS
+            if (sizes is None or tasks in sizes) and (seeds is None or seed in seeds)]
 
 
 def main() -> int:
