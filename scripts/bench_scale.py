@@ -37,7 +37,7 @@ PLOT = ROOT / "docs" / "bench_scale.png"
 METHODS = ("setup", "cp", "ga", "hybrid")
 COLUMNS = ("mission", "tasks", "mission_seed", "method", "time_limit", "seed", "status",
            "wall_s", "load_s", "geometry_s", "validate_s", "evals_per_s", "first_plan_s",
-           "built_s", "best_10s", "best_limit", "best_final", "bound", "front_size", "valid",
+           "run_s", "best_10s", "best_limit", "best_final", "bound", "front_size", "valid",
            "front", "timeline")
 """The CSV's columns; ``front`` (the reference plan's point for ``setup``) and
 ``timeline`` (``[seconds, best distance]`` at each improvement) are JSON."""
@@ -70,11 +70,10 @@ def run_one(method: str, mission: Path, time_limit: float, seed: int) -> dict[st
     final = next((r for r in records if r.get("done")), None)
     if final is None:
         final = {"status": status or f"error: {(err.strip().splitlines() or ['?'])[-1]}"}
-    built = next((r["built_s"] for r in records if "built_s" in r), None)
     timeline = [(r["t"], r["best"]) for r in records if "best" in r]
     if final.get("first_plan_s") is None and timeline:
         final["first_plan_s"] = timeline[0][0]
-    return {**final, "wall_s": wall, "timeline": timeline, "built_s": built}
+    return {**final, "wall_s": wall, "timeline": timeline}
 
 
 def best_by(timeline: list[tuple[float, float]], seconds: float) -> float | None:
@@ -106,7 +105,7 @@ def row_of(mission: Path, method: str, time_limit: float, seed: int,
             "best_10s": best_by(timeline, 10.0),
             "best_limit": best_by(timeline, overrun(time_limit)),
             "best_final": min((v for _, v in timeline), default=None),
-            "bound": record.get("bound"), "built_s": record.get("built_s"),
+            "bound": record.get("bound"), "run_s": record.get("seconds"),
             "front_size": len(record["front"]) if "front" in record else None,
             "valid": record.get("valid"),
             "front": json.dumps(record.get("front", [])),

@@ -8,8 +8,8 @@ METHOD one of ``setup`` (load, geometry, evaluator throughput on the reference p
 It prints JSON lines on stdout, flushed as they happen, so that a caller that kills it
 at a hard timeout still has what it found: ``{"t": s, "best": nm}`` at each improvement
 of the best distance (seconds since the solver was called), then one final record with
-``"done": true``. Every budget counts from the solver call: model building and
-construction included.
+``"done": true``. The GA's and the hybrid's budgets count from the call, construction
+included; CP-SAT's is `mpp.optimize`'s, which excludes construction and model building.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
-from mpp.cp.solve import Solver, Status
+from mpp.cp.solve import Status, optimize
 from mpp.evaluate import evaluate
 from mpp.front import Front
 from mpp.ga import GAParams, nsga2
@@ -92,13 +92,11 @@ def run_setup(mission: Path) -> dict[str, Any]:
 
 
 def run_cp(instance: Instance, time_limit: float, seed: int) -> dict[str, Any]:
-    """CP-SAT on distance for the whole budget, model building included."""
+    """`mpp.optimize` on distance as ``mpp optimize`` runs it (regret-insertion hint):
+    its time limit is CP-SAT's, so construction and model building come on top."""
     track = Tracker()
-    solver = Solver(instance)
-    built = track.elapsed()
-    emit({"built_s": round(built, 3)})
-    result = solver.solve(["distance_nm"], time_limit=max(0.01, time_limit - built),
-                          on_solution=lambda _s, value: track.see(value))
+    result = optimize(instance, "distance_nm", time_limit=time_limit,
+                      on_solution=lambda _s, value: track.see(value))
     out: dict[str, Any] = {"status": result.status.value, "seconds": track.elapsed(),
                            "first_plan_s": track.first, "bound": result.bound}
     if result.plan is not None:

@@ -113,6 +113,6 @@ def test_on_solution_reports_each_improvement_of_the_first_objective():
     assert result.status == Status.OPTIMAL and heard
     seconds, values = zip(*heard, strict=True)
     assert list(seconds) == sorted(seconds) and seconds[-1] <= result.seconds
-    assert all(a >= b for a, b in zip(values, values[1:]))
+    assert all(a >= b for a, b in zip(values, values[1:], strict=False))
     assert values[-1] == pytest.approx(result.cp_values["distance_nm"]
                                        * Solver(instance("4e")).mission.unit["distance_nm"])
