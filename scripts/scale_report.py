@@ -60,6 +60,7 @@ def mission_metrics(runs: list[dict], relaxed: dict[str, float]) -> dict[str, di
         best_known = [union[i] for i in nondominated(union)]
         cp = rows.get("cp", {})
         bound = _float(cp.get("bound")) if cp.get("status") != "timeout" else None
+        useful = bound if bound and bound > 0 else None  # CP-SAT's LP bound can be < 0
         m = {"tasks": int(next(iter(rows.values()))["tasks"]),
              "reference": reference[0] if reference else None,
              "relaxed": relaxed.get(mission), "bound": bound}
@@ -68,13 +69,14 @@ def mission_metrics(runs: list[dict], relaxed: dict[str, float]) -> dict[str, di
         for method, front in fronts.items():
             r = rows[method]
             got = {"status": r["status"], "first_plan_s": _float(r["first_plan_s"]),
+                   "run_s": _float(r["run_s"]),
                    "front_size": len(front) or None,
                    "valid": r["valid"] in ("True", "true", "1"),
                    "hv_gap": hypervolume_gap(front, best_known) if front else None}
             for when in ("best_10s", "best_limit"):
                 value = _float(r[when])
                 for name, anchor in (("ref", m["reference"]), ("relaxed", m["relaxed"]),
-                                     ("bound", bound)):
+                                     ("bound", useful)):
                     got[f"{when}/{name}"] = value / anchor if value and anchor else None
             m[method] = got
         out[mission] = m
@@ -117,8 +119,8 @@ def table(metrics: dict[str, dict], time_limit: float) -> str:
                      f" | {col('bound', '.0f')} | {cell(ratio, '.3f')} |")
     lines += ["", f"| tasks | method | first plan s | best@10 s / ref | best@10 s / relaxed "
               f"| best@{lim} / ref | best@{lim} / relaxed | best@{lim} / CP bound "
-              "| front size | HV gap vs best known | all plans valid |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "| front size | HV gap vs best known | all plans valid | returned after s |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for n in sorted(sizes):
         for method in SOLVERS:
             runs = [m[method] for m in sizes[n] if method in m]
@@ -131,7 +133,7 @@ def table(metrics: dict[str, dict], time_limit: float) -> str:
                 f" | {col('best_10s/ref', '.3f')} | {col('best_10s/relaxed', '.3f')}"
                 f" | {col('best_limit/ref', '.3f')} | {col('best_limit/relaxed', '.3f')}"
                 f" | {col('best_limit/bound', '.3f')} | {col('front_size', '.0f')}"
-                f" | {col('hv_gap', '.3f')} | {valid} |")
+                f" | {col('hv_gap', '.3f')} | {valid} | {col('run_s', '.1f')} |")
     return "\n".join(lines)
 
 
