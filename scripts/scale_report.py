@@ -24,6 +24,7 @@ from mpp.indicators import hypervolume_gap
 RELAXED = Path(__file__).resolve().parent.parent / "docs" / "data" / "relaxed_pyvrp.csv"
 SOLVERS = ("cp", "ga", "hybrid")
 LABELS = {"cp": "CP-SAT (distance)", "ga": "GA (fast, seeded)", "hybrid": "hybrid LNS"}
+COLOURS = {"cp": "tab:blue", "ga": "tab:orange", "hybrid": "tab:green", "reference": "black"}
 
 
 def _float(text: str | None) -> float | None:
@@ -159,8 +160,8 @@ def plot(metrics: dict[str, dict], time_limit: float, path: Path) -> None:
         sizes = sorted({n for n, _ in points})
         medians = [statistics.median(v for n, v in points if n == s) for s in sizes]
         style = "--" if key == "reference" else "-"
-        line, = ax.plot(sizes, medians, style, marker="o", label=label)
-        ax.scatter(*zip(*points, strict=True), s=12, alpha=0.4, color=line.get_color())
+        ax.plot(sizes, medians, style, marker="o", label=label, color=COLOURS[key])
+        ax.scatter(*zip(*points, strict=True), s=12, alpha=0.4, color=COLOURS[key])
     ax.axhline(1.15, color="grey", lw=0.8, ls=":", label="target 1.15")
     ax.set_xscale("log")
     ax.set_xticks(sorted({m["tasks"] for m in metrics.values()}))
