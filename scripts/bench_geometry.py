@@ -3,9 +3,10 @@
 Usage: python scripts/bench_geometry.py [INSTANCE.json ...] [--repeat N]
 
 Without arguments it measures the benchmark ladder (``instances/ladder/*.json``). Times
-are medians of ``--repeat`` runs, wall clock and (in brackets) CPU: `Geometry.build` alone; `load_instance` (read, validate,
-which builds the geometry); `mpp validate` in a fresh interpreter (start-up and imports
-too), run with the same ``mpp`` this script imports.
+are medians of ``--repeat`` runs, wall clock and (in brackets) CPU: `Geometry.build`
+alone; `load_instance` (read, validate, which builds the geometry); `mpp validate` in a
+fresh interpreter (start-up and imports too), run with the same ``mpp`` this script
+imports.
 """
 
 from __future__ import annotations
