@@ -126,7 +126,7 @@ class ShortestPaths:
         none = np.full((n, n), -1)
         if not verts:
             return cls(points, verts, length, none, none, np.zeros((0, 0), dtype=int))
-        chain, next_vertex = _floyd_warshall(_symmetric_legs(vpts, obstacles))
+        chain, next_vertex = floyd_warshall(_symmetric_legs(vpts, obstacles))
         to_vertex = _legs(pts, vpts, obstacles)
         reach, first = _min_plus(to_vertex, chain)        # reach[i, b]: i -> ... -> b
         via, last = _min_plus(reach, to_vertex.T)         # via[i, j]: i -> ... -> b -> j
@@ -183,7 +183,7 @@ def _symmetric_legs(pts: np.ndarray, obstacles: Obstacles) -> np.ndarray:
     return out
 
 
-def _floyd_warshall(legs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def floyd_warshall(legs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Shortest chains over the graph ``legs`` (inf: no edge): lengths and, per pair
     (a, b), the vertex after a on the chain to b (b itself when unreachable)."""
     m = len(legs)

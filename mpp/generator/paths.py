@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mpp.geo import Obstacles, geodesic_nm_many
+from mpp.geo import Obstacles, floyd_warshall, geodesic_nm_many
 from mpp.model import Point
 
 
@@ -37,7 +37,7 @@ def leg_paths(legs: Sequence[tuple[Point, Point]],
     vi, vj = np.triu_indices(m, 1)
     ok, nm = _visible(obstacles, vpts[vi], vpts[vj])
     between[vi[ok], vj[ok]] = between[vj[ok], vi[ok]] = nm[ok]
-    between, hop = _floyd_warshall(between)
+    between, hop = floyd_warshall(between)
     ends = list(dict.fromkeys(p for i in blocked for p in legs[i]))
     where = {p: k for k, p in enumerate(ends)}
     ei, ek = (x.ravel() for x in np.meshgrid(np.arange(len(ends)), np.arange(m),
@@ -64,16 +64,3 @@ def _visible(obstacles: Obstacles, a: np.ndarray, b: np.ndarray) -> tuple[np.nda
     if len(a) == 0:
         return np.zeros(0, dtype=bool), np.zeros(0)
     return obstacles.admissible(a, b), geodesic_nm_many(a, b)
-
-
-def _floyd_warshall(length: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """All-pairs shortest lengths and next hops (``hop[i, j]``: the vertex after i)."""
-    n = len(length)
-    dist = length.copy()
-    hop = np.tile(np.arange(n), (n, 1))
-    for k in range(n):
-        via = dist[:, k : k + 1] + dist[k : k + 1, :]
-        better = via < dist
-        dist = np.where(better, via, dist)
-        hop = np.where(better, hop[:, k : k + 1], hop)
-    return dist, hop
