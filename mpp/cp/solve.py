@@ -285,11 +285,13 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
     """The best plan for ``objective`` (a name or a lexicographic list of names), with
     every objective in ``bounds`` at most its value; the plan is checked by `evaluate`.
     Without a ``hint``, the regret-insertion plan for the first objective is the hint.
-    ``on_solution(seconds, value)`` is called at each CP-SAT solution of the first
-    objective (seconds since the model was built)."""
+    ``time_limit`` covers building the hint and the model too. ``on_solution(seconds,
+    value)`` is called at each CP-SAT solution of the first objective (seconds since the
+    model was built)."""
     from mpp.cp.explain import explain_infeasibility
     from mpp.heuristic import construct
 
+    began = time.perf_counter()
     names = [objective] if isinstance(objective, str) else list(objective)
     for name in [*names, *(bounds or {})]:
         if name not in OBJECTIVES:
@@ -298,6 +300,8 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
         hint = construct(instance, names[0])
     solver = Solver(instance)
     units = {n: solver.mission.to_units(n, v) for n, v in (bounds or {}).items()}
+    if time_limit is not None:  # the hint and the model (seconds at 100 tasks) count too
+        time_limit = max(0.01, time_limit - (time.perf_counter() - began))
     result = solver.solve(names, units, time_limit=time_limit, workers=workers, hint=hint,
                           complete_hint=True, on_solution=on_solution)
     if result.status == Status.INFEASIBLE and not bounds:
