@@ -236,13 +236,10 @@ def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Names
 
 
 def _hybrid(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
-    from mpp.heuristic import lns_front
+    from mpp.solve import solve
 
-    front, _ = lns_front(instance, objectives, time_limit=args.time_limit or 60.0,
-                         seed=args.seed, progress=_search_progress(objectives))
-    if not len(front):
-        raise NoPlanError(f"no feasible plan found within {args.time_limit or 60.0:g} s")
-    return front
+    return solve(instance, objectives, method="hybrid", time_limit=args.time_limit or 60.0,
+                 seed=args.seed, on_progress=_search_progress(objectives))
 
 
 def _search_progress(objectives: tuple[str, ...]):
