@@ -58,6 +58,12 @@ class Front:
     def __len__(self) -> int:
         return len(self.points)
 
+    def provenance(self) -> tuple[str, ...]:
+        """Which method found each point: ``stats["provenance"]`` when a front merges
+        methods (an anytime exact front completed by the heuristic), else ``method``."""
+        given = self.stats.get("provenance")
+        return tuple(given) if given else (self.method,) * len(self.points)
+
     @classmethod
     def from_plans(cls, instance: str, objectives: Sequence[str], method: str, exact: bool,
                    evaluated: Sequence[tuple[Mapping[str, float], Plan]],
