@@ -136,11 +136,11 @@ class Solver:
             reporter = None if on_solution is None or k > 0 else _Reporter(
                 mm.objective[name], mm.unit[name], began, on_solution)
             status = solver.solve(model, reporter)
+            if k == 0 and status != cp_model.INFEASIBLE:
+                bound_units = solver.best_objective_bound  # valid with or without a plan
             if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 break
             values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
-            if k == 0:
-                bound_units = solver.best_objective_bound
             solution = self._decode(solver, objective[: k + 1], tuple(bounds or ()))
             if status != cp_model.OPTIMAL:
                 break
@@ -153,14 +153,18 @@ class Solver:
 
     def _result(self, objective, status, values, bound_units, plan, seconds, stages) -> Result:
         mm = self.mission
+        first = objective[0]
         if values is None:
-            st = Status.INFEASIBLE if status == cp_model.INFEASIBLE else Status.UNKNOWN
-            return Result(st, objective, None, None, None, None, None, seconds)
+            if status == cp_model.INFEASIBLE:
+                return Result(Status.INFEASIBLE, objective, None, None, None, None, None,
+                              seconds)
+            bound = None if bound_units is None else \
+                bound_units * mm.unit[first] - mm.resolution(first)
+            return Result(Status.UNKNOWN, objective, None, None, None, bound, None, seconds)
         verdict = evaluate(self.instance, plan)
         if not verdict.feasible:
             raise AssertionError(
                 "CP-SAT plan failed evaluate: " + "; ".join(map(str, verdict.violations)))
-        first = objective[0]
         st = Status.OPTIMAL if status == cp_model.OPTIMAL else Status.FEASIBLE
         bound = None
         if bound_units is not None:  # CP values overestimate by at most the resolution

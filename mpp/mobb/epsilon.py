@@ -1,12 +1,22 @@
 """The exact Pareto front by epsilon-constraint over the CP-SAT model.
 
-Two objectives: minimise (f1, f2) lexicographically, bound f2 below the point found,
-repeat until infeasible. k objectives: recursively, the front of the first k-1 under a
-bound on f_k, then the bound tightened below the largest f_k of that slice; every
-Pareto point appears in some slice because each slice's points are lexicographically
-optimal. All steps work on CP integer values, so ties and steps are exact; each point's
-reported vector is `evaluate`'s. With an executor, a 2-objective front is split into
-ranges of f2 solved independently.
+Every sub-solve is lexicographic: minimise f_1, then f_2, ..., f_k, then f_1 again, with
+f_i <= b_i for i >= 2. Its plan is non-dominated. The bounds come from the local upper
+bounds of the points found so far (`mpp.mobb.region`): each open bound u either holds a
+new point (which splits it) or is proven empty. A solve is skipped when an earlier one
+under looser bounds returned a plan that meets the tighter ones, or none: its answer is
+the same (the region-reuse rule of Kirlik and Sayin 2014, "A new algorithm for
+generating all nondominated solutions of multiobjective discrete optimization
+problems", EJOR 232; with local upper bounds as in Dächert and Klamroth 2015, "A linear
+bound on the number of scalarizations needed to solve discrete tricriteria optimization
+problems", J. Global Optim. 61). Two objectives reduce to the classic sweep: one solve
+per point and one to prove the end.
+
+All bounds are CP integer values, so ties and steps are exact; each point's reported
+vector is `evaluate`'s. Each finished solve also gives a lower bound ("no plan under
+these bounds has f_1 below LB"); together with the ideal point they form a lower bound
+set, from which `certified_gap` bounds how far any plan can be better than the front
+returned: the certificate of a front cut short by the time limit.
 """
 
 from __future__ import annotations
@@ -14,17 +24,18 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status
 from mpp.errors import MppError
+from mpp.evaluate import evaluate
 from mpp.front import Front
-from mpp.model import OBJECTIVES, Instance
+from mpp.mobb.region import INF, LowerBoundSet, inside, split
+from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 TIE_TOLERANCE = 1e-4
 """Relative step of the epsilon bound below a point (see `_below`)."""
-
 
 LEXICOGRAPHIC_TIE = 1e-4
 """Slack on earlier objectives in each lexicographic sub-solve: CP rounding differs by
@@ -32,9 +43,18 @@ up to ~2e-5 relative between plans of equal true value; without the slack the
 loop walks through a chain of such near-ties, one sub-solve each."""
 
 
+@dataclass(frozen=True)
+class _Solved:
+    """A proven sub-solve: its bounds (CP values, `INF` for none, objectives 2..k) and
+    the key of its point (None: no plan under the bounds)."""
+
+    bounds: tuple[int, ...]
+    key: tuple[int, ...] | None
+
+
 @dataclass
 class _Search:
-    """One epsilon-constraint search: its solver, deadline and what it has found."""
+    """One enumeration: its solver, deadline, what it has found and what it proved."""
 
     instance: Instance
     objectives: tuple[str, ...]
@@ -42,103 +62,187 @@ class _Search:
     workers: int | None = None
     on_point: Callable[[Result], None] | None = None
     max_subsolves: int | None = None
+    hints: Sequence[Plan] = ()
     solver: Solver = field(init=False)
     found: dict[tuple[int, ...], Result] = field(default_factory=dict)
+    solved: list[_Solved] = field(default_factory=list)
+    statements: list[tuple[tuple[float | None, ...], float]] = field(default_factory=list)
+    """Each finished solve's "plans with f_i <= b_i (i >= 2, real units) have f_1 >= LB"."""
+    ideal: list[float] = field(default_factory=list)
     subsolves: int = 0
     proven: bool = True
 
     def __post_init__(self) -> None:
         self.solver = Solver(self.instance)
+        self.ideal = [0.0] * len(self.objectives)  # every objective is non-negative
+        self._hint_values = [(evaluate(self.instance, p).objectives, p) for p in self.hints]
 
-    def solve(self, bounds: dict[str, int], hint) -> Result | None:
-        """One lexicographic sub-solve under ``bounds``; None when no point remains."""
+    # ------------------------------------------------------------------ solves
+    def out_of_budget(self) -> bool:
         if self.max_subsolves is not None and self.subsolves >= self.max_subsolves:
-            self.proven = False
-            return None
-        remaining = None
+            return True
+        return self.deadline is not None and time.monotonic() >= self.deadline
+
+    def solve(self, order: tuple[str, ...], bounds: dict[str, int],
+              time_limit: float | None = None) -> Result:
+        """One lexicographic sub-solve of ``order`` (then the first again) under CP
+        ``bounds``, hinted with the best known plan that meets them."""
         if self.deadline is not None:
-            remaining = self.deadline - time.monotonic()
-            if remaining <= 0:
-                self.proven = False
-                return None
-        order = self.objectives + tuple(n for n in OBJECTIVES if n not in self.objectives)
-        stages = order[: len(self.objectives)] + order[:1]
-        result = self.solver.solve(stages, bounds,
-                                   time_limit=remaining, workers=self.workers, hint=hint,
+            remaining = max(0.01, self.deadline - time.monotonic())
+            time_limit = remaining if time_limit is None else min(time_limit, remaining)
+        result = self.solver.solve(order + order[:1], bounds, time_limit=time_limit,
+                                   workers=self.workers, hint=self._hint(order[0], bounds),
                                    tie=LEXICOGRAPHIC_TIE)
         self.subsolves += 1
-        if result.status == Status.INFEASIBLE:
-            return None
-        if result.status != Status.OPTIMAL:
-            self.proven = False
-        if result.plan is None:
-            return None
-        key = tuple(result.cp_values[n] for n in self.objectives)
-        if key not in self.found:
-            self.found[key] = result
-            if self.on_point is not None:
-                self.on_point(result)
+        if result.plan is not None:
+            key = self.key(result)
+            if key not in self.found:
+                self.found[key] = result
+                if self.on_point is not None:
+                    self.on_point(result)
         return result
 
-    def slice_front(self, m: int, bounds: dict[str, int], hint=None) -> list[Result]:
-        """Lexicographically optimal points of objectives[:m] under ``bounds``."""
-        if m == 1:
-            r = self.solve(bounds, hint)
-            return [] if r is None else [r]
-        name = self.objectives[m - 1]
-        out: list[Result] = []
-        limit = bounds.get(name)
-        while True:
-            sub = dict(bounds)
-            if limit is not None:
-                sub[name] = limit
-            points = self.slice_front(m - 1, sub, hint)
-            if not points:
-                return out
-            out += points
-            hint = points[-1].plan
-            limit = _below(max(p.cp_values[name] for p in points))
-            if self.deadline is not None and time.monotonic() > self.deadline:
-                self.proven = False
-                return out
+    def key(self, result: Result) -> tuple[int, ...]:
+        return tuple(result.cp_values[n] for n in self.objectives)
 
-    def range_front(self, low: int, high: int) -> None:
-        """The 2-objective front restricted to CP values of f2 in [low, high]."""
-        name, limit, hint = self.objectives[1], high, None
-        while True:
-            r = self.solve({name: limit}, hint)
-            if r is None or r.cp_values[name] < low:
+    def _hint(self, first: str, bounds: dict[str, int]) -> Plan | None:
+        """The known plan (found or given) best in ``first`` among those whose values
+        surely meet ``bounds``; else the last point found."""
+        mm = self.solver.mission
+        fits = [(values[first], k, plan) for k, (values, plan) in enumerate(
+            [(r.objectives, r.plan) for r in self.found.values()] + self._hint_values)
+            if all(values[n] <= b * mm.unit[n] - mm.resolution(n) for n, b in bounds.items())]
+        if fits:
+            return min(fits, key=lambda f: f[:2])[2]
+        return next(reversed(self.found.values())).plan if self.found else None
+
+    def real_bounds(self, bounds: tuple[int, ...]) -> tuple[float | None, ...]:
+        """Objective values below which every plan meets CP ``bounds`` (objectives 2..k;
+        a CP value exceeds the true value by at most the model's resolution)."""
+        mm = self.solver.mission
+        return (None,) + tuple(None if b >= INF else b * mm.unit[n] - mm.resolution(n)
+                               for n, b in zip(self.objectives[1:], bounds, strict=True))
+
+    # -------------------------------------------------------------- enumeration
+    def extremes(self, time_limit: float | None) -> None:
+        """The ideal point's lower bounds, objective i first for i >= 2 (objective 1's
+        comes with the first sweep solve), each solve within ``time_limit``. Their plans
+        are non-dominated points (or, unproven, points that split the search region
+        safely: a plan that dominates one lies below it in some objective)."""
+        for i, name in enumerate(self.objectives[1:], start=1):
+            if self.out_of_budget():
                 return
-            hint, limit = r.plan, _below(r.cp_values[name])
+            order = (name,) + tuple(n for n in self.objectives if n != name)
+            result = self.solve(order, {}, time_limit)
+            if result.status == Status.INFEASIBLE:
+                return
+            if result.bound is not None:
+                self.ideal[i] = max(0.0, result.bound)
+
+    def run(self) -> None:
+        """Open local upper bounds until none is left or the budget ends."""
+        k = len(self.objectives)
+        open_bounds: list[tuple[int, ...]] = [(INF,) * k]
+        for key in self.found:
+            open_bounds = split(open_bounds, key)
+        while open_bounds:
+            u = max(open_bounds, key=lambda v: (v[0], v[1:]))
+            bounds = tuple(b if b >= INF else _below(b) for b in u[1:])
+            answer = self._known(bounds)
+            if answer is None:
+                if self.out_of_budget():
+                    self.proven = False
+                    return
+                result = self._solve_bounds(bounds)
+                if result.status not in (Status.OPTIMAL, Status.INFEASIBLE):
+                    self.proven = False
+                    return
+                answer = _Solved(bounds, None if result.plan is None else self.key(result))
+                self.solved.append(answer)
+            if answer.key is not None:
+                open_bounds = split(open_bounds, answer.key)
+            if u in open_bounds:  # the point (if any) is not below u: u is empty
+                assert answer.key is None or not inside(answer.key, u)
+                open_bounds.remove(u)
+
+    def _known(self, bounds: tuple[int, ...]) -> _Solved | None:
+        """A proven solve under looser bounds whose answer meets ``bounds``: it is the
+        answer under ``bounds`` too."""
+        for s in self.solved:
+            if all(b <= c for b, c in zip(bounds, s.bounds, strict=True)) and (
+                    s.key is None or all(v <= b for v, b in zip(s.key[1:], bounds,
+                                                                 strict=True))):
+                return s
+        return None
+
+    def _solve_bounds(self, bounds: tuple[int, ...]) -> Result:
+        named = {n: b for n, b in zip(self.objectives[1:], bounds, strict=True) if b < INF}
+        result = self.solve(self.objectives, named)
+        if result.status == Status.INFEASIBLE:
+            self.statements.append((self.real_bounds(bounds), float("inf")))
+        elif result.bound is not None:
+            self.statements.append((self.real_bounds(bounds), result.bound))
+        return result
+
+    def sweep(self, low: int, high: int) -> None:
+        """Two objectives: the front restricted to CP values of f2 in [low, high]."""
+        limit = high
+        while not self.out_of_budget():
+            result = self._solve_bounds((limit,))
+            if result.status not in (Status.OPTIMAL, Status.INFEASIBLE):
+                self.proven = False
+                return
+            if result.plan is None or result.cp_values[self.objectives[1]] < low:
+                return
+            limit = _below(result.cp_values[self.objectives[1]])
+        self.proven = False
+
+    def lower_bound_set(self) -> LowerBoundSet:
+        lower = LowerBoundSet(self.ideal)
+        for bounds, first in self.statements:
+            lower.cut(bounds, first)
+        return lower
 
 
 def _below(value: int) -> int:
-    """The next epsilon bound under a point's CP value. A point skipped by the step is
-    within 1e-4 relative of the point just found in this objective and no better in the
-    earlier ones (that point was optimal for them): it is represented within MODEL.md's
+    """The epsilon bound under a point's CP value. A point skipped by the step is
+    within 1e-4 relative of the point that set the bound and no better in the earlier
+    objectives (that point was optimal for them): it is represented within MODEL.md's
     1e-3 tolerance, and the loop does not walk a near-continuum of such points."""
     return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
 
-def _range_job(instance: Instance, objectives: tuple[str, ...], low: int, high: int,
-               deadline: float | None, workers: int | None, max_subsolves: int | None
-               ) -> tuple[list[Result], int, bool]:
-    search = _Search(instance, objectives, deadline, workers, max_subsolves=max_subsolves)
-    search.range_front(low, high)
-    return list(search.found.values()), search.subsolves, search.proven
+def certified_gap(front: Sequence[Sequence[float]], lower_bounds: Sequence[Sequence[float]]
+                  ) -> float | None:
+    """The guaranteed gap of ``front`` against a lower bound set: every plan of the
+    mission is within this relative amount, in every objective, of a point of
+    ``front`` (None: unbounded, a lower bound is still zero where the front is not)."""
+    gap = LowerBoundSet.__new__(LowerBoundSet)
+    gap.corners = [tuple(c) for c in lower_bounds]
+    value = gap.gap(front)
+    return None if value == float("inf") else value
+
+
+EXTREME_SHARE = 0.1
+"""Share of a bounded run's time each extreme solve (objective i >= 2 first) may take."""
 
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,
                 workers: int | None = None, parts: int = 2,
                 on_point: Callable[[Result], None] | None = None,
-                max_subsolves: int | None = None) -> Front:
+                max_subsolves: int | None = None, hints: Sequence[Plan] = ()) -> Front:
     """The Pareto front of ``instance`` on ``objectives`` (exact unless interrupted).
 
     On a time limit, Ctrl-C or after ``max_subsolves`` CP-SAT sub-solves (a budget that,
     unlike the clock, stops at the same point on every machine; with an executor, each
     range of f2 has its own) the points found so far come back with ``exact=False``.
-    ``on_point`` is called with each new point's `Result` (progress reporting).
+    A bounded run first solves each objective i >= 2 alone (`EXTREME_SHARE` of the time
+    each), so that both ends of the front and the ideal point are known early.
+    ``stats`` holds the lower bound set (``lower_bounds``) and the certified ``gap``.
+    ``hints`` (plans, e.g. the heuristic's front) hint the sub-solves. With an
+    ``executor``, a 2-objective front is split into ``parts`` ranges of f2 solved
+    independently. ``on_point`` is called with each new point's `Result`.
     """
     objectives = tuple(objectives)
     if not objectives or len(set(objectives)) != len(objectives):
@@ -149,13 +253,15 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     precheck(instance)
     began = time.monotonic()
     deadline = None if time_limit is None else began + time_limit
-    search = _Search(instance, objectives, deadline, workers, on_point, max_subsolves)
+    search = _Search(instance, objectives, deadline, workers, on_point, max_subsolves, hints)
     interrupted = False
     try:
         if executor is not None and len(objectives) == 2 and parts > 1:
             _parallel(search, executor, parts)
         else:
-            search.slice_front(len(objectives), {})
+            if time_limit is not None or max_subsolves is not None:
+                search.extremes(None if time_limit is None else EXTREME_SHARE * time_limit)
+            search.run()
     except KeyboardInterrupt:
         interrupted = True
         search.proven = False
@@ -164,26 +270,39 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
 
         explain_infeasibility(instance, time_limit=time_limit)
     evaluated = [(r.objectives, r.plan) for r in search.found.values()]
-    stats = {"subsolves": search.subsolves,
-             "interrupted": interrupted,
-             "resolution": {n: search.solver.mission.resolution(n) for n in objectives}}
-    return Front.from_plans(instance.name, objectives, "exact", search.proven, evaluated, stats,
-                            seconds=time.monotonic() - began)
+    front = Front.from_plans(instance.name, objectives, "exact", search.proven, evaluated,
+                             seconds=time.monotonic() - began)
+    corners = search.lower_bound_set().corners
+    stats = {"subsolves": search.subsolves, "interrupted": interrupted,
+             "resolution": {n: search.solver.mission.resolution(n) for n in objectives},
+             "lower_bounds": [list(c) for c in corners],
+             "gap": certified_gap(front.points, corners)}
+    return replace(front, stats=FrozenMap(stats))
+
+
+def _range_job(instance: Instance, objectives: tuple[str, ...], low: int, high: int,
+               deadline: float | None, workers: int | None, max_subsolves: int | None
+               ) -> tuple[list[Result], list, int, bool]:
+    search = _Search(instance, objectives, deadline, workers, max_subsolves=max_subsolves)
+    search.sweep(low, high)
+    return list(search.found.values()), search.statements, search.subsolves, search.proven
 
 
 def _parallel(search: _Search, executor: Executor, parts: int) -> None:
     """Split the 2-objective front into ranges of f2 between its two extreme points."""
     f1, f2 = search.objectives
-    top = search.solve({}, None)  # min f1, then f2: the largest f2 on the front
-    if top is None:
+    top = search.solve((f1, f2), {})  # min f1, then f2: the largest f2 on the front
+    if top.status != Status.OPTIMAL:
+        search.proven = False
+    if top.plan is None:
         return
-    bottom = search.solver.solve((f2, f1), time_limit=None if search.deadline is None
-                                 else max(0.01, search.deadline - time.monotonic()),
-                                 workers=search.workers)
-    search.subsolves += 1
+    search.statements.append(((None, None), top.bound))
+    bottom = search.solve((f2, f1), {})
     if bottom.status != Status.OPTIMAL:
         search.proven = False
-    low, high = bottom.cp_values[f2], top.cp_values[f2] - 1
+    if bottom.bound is not None:
+        search.ideal[1] = max(0.0, bottom.bound)
+    low, high = bottom.cp_values[f2], _below(top.cp_values[f2])
     if high < low:
         return
     step = max(1, (high - low + 1) // parts)
@@ -193,11 +312,12 @@ def _parallel(search: _Search, executor: Executor, parts: int) -> None:
                                search.deadline, search.workers, search.max_subsolves)
                for lo, hi in cuts]
     for future in futures:
-        results, subsolves, proven = future.result()
+        results, statements, subsolves, proven = future.result()
         search.subsolves += subsolves
         search.proven &= proven
+        search.statements += statements
         for r in results:
-            key = tuple(r.cp_values[n] for n in search.objectives)
+            key = search.key(r)
             if key not in search.found:
                 search.found[key] = r
                 if search.on_point is not None:

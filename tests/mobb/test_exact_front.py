@@ -80,18 +80,23 @@ def test_exact_front_matches_brute_force(name, objectives):
 
 def test_subsolve_budget_stops_the_search_unproven():
     """With fewer sub-solves than the proof needs (instance 1: three points, a fourth
-    sub-solve proves that no point remains) the front is the points found so far,
-    ``exact=False``; with exactly enough it is the whole front, proven."""
+    sub-solve proves that no point remains; a bounded run first solves the makespan
+    end, one more) the front is the points found so far, ``exact=False``, each a point
+    of the full front; with exactly enough it is the whole front, proven."""
     instance = mpp.load(ROOT / "instances" / "1.json")
     objectives = ("distance_nm", "makespan_h")
     full = exact_front(instance, objectives)
-    needed = full.stats["subsolves"]
-    assert full.exact and (len(full), needed) == (3, 4)
+    assert full.exact and (len(full), full.stats["subsolves"]) == (3, 4)
+    needed = full.stats["subsolves"] + 1
     for budget in range(1, needed):
         cut = exact_front(instance, objectives, max_subsolves=budget)
         assert not cut.exact and cut.stats["subsolves"] == budget
-        assert len(cut) == budget
+        assert 1 <= len(cut) <= budget
         assert all(any(no_worse(e, c) and no_worse(c, e) for e in full.points)
                    for c in cut.points)
+    proven = exact_front(instance, objectives, max_subsolves=needed)
+    assert proven.exact and proven.points == full.points
+    first = exact_front(instance, objectives, max_subsolves=1)
+    assert first.points == (min(full.points, key=lambda p: (p[1], p[0])),)
     proven = exact_front(instance, objectives, max_subsolves=needed)
     assert proven.exact and len(proven) == len(full)

@@ -1,0 +1,102 @@
+"""The search region of a multi-objective enumeration and its lower bound set.
+
+Points are tuples of CP integer objective values (minimised), `INF` for "no bound".
+
+*Search region.* After points N are found, any undiscovered non-dominated point lies
+in ``C(u) = {z : z < u}`` for some *local upper bound* u of N (Klamroth, Lacour and
+Vanderpooten 2015, "On the representation of the search region in multi-objective
+optimization", EJOR 245). `split` is their update by one new point, with redundant
+bounds removed by pairwise comparison.
+
+*Lower bound set.* Every finished sub-solve says "every plan with f_i <= b_i (i >= 2)
+has f_1 >= LB". `LowerBoundSet` keeps the minimal corners that such statements, and
+the ideal point, leave for undiscovered plans (in the objectives' own units).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+INF = 2**62
+"""An unbounded coordinate of a local upper bound."""
+
+Vector = tuple[int, ...]
+
+
+def inside(z: Sequence[int], u: Sequence[int]) -> bool:
+    """Whether z lies strictly below u in every objective (z in C(u))."""
+    return all(a < b for a, b in zip(z, u, strict=True))
+
+
+def weakly_below(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Whether a <= b in every objective."""
+    return all(x <= y for x, y in zip(a, b, strict=True))
+
+
+def split(bounds: Iterable[Vector], z: Vector) -> list[Vector]:
+    """The local upper bounds after the new point ``z``: each bound u with z in C(u)
+    gives way to its children (u with u_j lowered to z_j); a child below another bound
+    describes part of that bound's box only, so it is dropped."""
+    bounds = list(bounds)
+    kept = [u for u in bounds if not inside(z, u)]
+    children = [u[:j] + (z[j],) + u[j + 1:] for u in bounds if inside(z, u)
+                for j in range(len(z))]
+    pool = kept + children
+    out = list(kept)
+    for c in dict.fromkeys(children):
+        if not any(v != c and weakly_below(c, v) for v in pool):
+            out.append(c)
+    return out
+
+
+class LowerBoundSet:
+    """Minimal corners under which no undiscovered plan lies, in real objective units.
+
+    Starts at the ideal point's lower bounds; `cut` adds one sub-solve's statement.
+    Every plan z of the mission satisfies z >= c (componentwise) for some corner c.
+    """
+
+    def __init__(self, ideal: Sequence[float]) -> None:
+        self.corners: list[tuple[float, ...]] = [tuple(ideal)]
+
+    def cut(self, bounds: Sequence[float | None], first_lower: float) -> None:
+        """Add "every plan with f_i <= bounds[i] (i >= 1; None = no bound) has
+        f_0 >= first_lower": a corner inside that region is lifted in f_0, or moved
+        just past one of the bounds."""
+        out: list[tuple[float, ...]] = []
+        for c in self.corners:
+            if c[0] >= first_lower or any(b is not None and c[i] > b
+                                          for i, b in enumerate(bounds) if i > 0):
+                out.append(c)
+                continue
+            if first_lower != float("inf"):  # an infeasible region leaves no plan in it
+                out.append((first_lower,) + c[1:])
+            out += [c[:i] + (b,) + c[i + 1:] for i, b in enumerate(bounds)
+                    if i > 0 and b is not None]
+        self.corners = _minimal(out)
+
+    def gap(self, front: Sequence[Sequence[float]]) -> float:
+        """A guaranteed gap of ``front``: the least e such that every plan z has a point
+        p of ``front`` with p_i <= z_i + e * |z_i| for all i (the multiplicative
+        epsilon-indicator, taken at the corners; infinite when a corner has a zero
+        coordinate that the front does not reach, or the front is empty)."""
+        return max((min((_excess(p, c) for p in front), default=float("inf"))
+                    for c in self.corners), default=0.0)
+
+
+def _excess(p: Sequence[float], c: Sequence[float]) -> float:
+    """The least e with p_i <= c_i + e |c_i| for every i."""
+    worst = 0.0
+    for a, b in zip(p, c, strict=True):
+        if a <= b:
+            continue
+        if b <= 0:
+            return float("inf")
+        worst = max(worst, (a - b) / b)
+    return worst
+
+
+def _minimal(corners: list[tuple[float, ...]]) -> list[tuple[float, ...]]:
+    """The corners no other corner lies weakly below (one copy of each)."""
+    unique = list(dict.fromkeys(corners))
+    return [c for c in unique if not any(d != c and weakly_below(d, c) for d in unique)]
