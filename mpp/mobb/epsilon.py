@@ -125,15 +125,20 @@ class _Search:
 
     # -------------------------------------------------------------- enumeration
     def extremes(self, time_limit: float | None) -> None:
-        """The ideal point's lower bounds, objective i first for i >= 2 (objective 1's
-        comes with the first sweep solve), each solve within ``time_limit``. Their plans
-        are non-dominated points (or, unproven, points that split the search region
-        safely: a plan that dominates one lies below it in some objective)."""
-        for i, name in enumerate(self.objectives[1:], start=1):
+        """Each objective first in turn, each solve within ``time_limit``: both ends of
+        the front and the ideal point early. The first objective's solve is the sweep's
+        unbounded one. The plans are non-dominated points (or, unproven, points that
+        split the search region safely: a plan that dominates one is below it in some
+        objective)."""
+        k = len(self.objectives)
+        for i, name in enumerate(self.objectives):
             if self.out_of_budget():
                 return
-            order = (name,) + tuple(n for n in self.objectives if n != name)
-            result = self.solve(order, {}, time_limit)
+            if i == 0:
+                result = self._solve_bounds((INF,) * (k - 1), time_limit)
+            else:
+                order = (name,) + tuple(n for n in self.objectives if n != name)
+                result = self.solve(order, {}, time_limit)
             if result.status == Status.INFEASIBLE:
                 return
             if result.bound is not None:
@@ -157,8 +162,7 @@ class _Search:
                 if result.status not in (Status.OPTIMAL, Status.INFEASIBLE):
                     self.proven = False
                     return
-                answer = _Solved(bounds, None if result.plan is None else self.key(result))
-                self.solved.append(answer)
+                answer = self.solved[-1]
             if answer.key is not None:
                 open_bounds = split(open_bounds, answer.key)
             if u in open_bounds:  # the point (if any) is not below u: u is empty
@@ -175,13 +179,19 @@ class _Search:
                 return s
         return None
 
-    def _solve_bounds(self, bounds: tuple[int, ...]) -> Result:
+    def _solve_bounds(self, bounds: tuple[int, ...], time_limit: float | None = None
+                      ) -> Result:
+        """The sweep's solve under ``bounds`` on objectives 2..k; its lower bound becomes
+        a statement, and a proven answer is kept for reuse."""
         named = {n: b for n, b in zip(self.objectives[1:], bounds, strict=True) if b < INF}
-        result = self.solve(self.objectives, named)
+        result = self.solve(self.objectives, named, time_limit)
         if result.status == Status.INFEASIBLE:
             self.statements.append((self.real_bounds(bounds), float("inf")))
         elif result.bound is not None:
             self.statements.append((self.real_bounds(bounds), result.bound))
+        if result.status in (Status.OPTIMAL, Status.INFEASIBLE):
+            self.solved.append(_Solved(bounds, None if result.plan is None
+                                       else self.key(result)))
         return result
 
     def sweep(self, low: int, high: int) -> None:

@@ -80,9 +80,10 @@ def test_exact_front_matches_brute_force(name, objectives):
 
 def test_subsolve_budget_stops_the_search_unproven():
     """With fewer sub-solves than the proof needs (instance 1: three points, a fourth
-    sub-solve proves that no point remains; a bounded run first solves the makespan
-    end, one more) the front is the points found so far, ``exact=False``, each a point
-    of the full front; with exactly enough it is the whole front, proven."""
+    solve proves that no point remains; a bounded run first solves both ends, and the
+    sweep then meets the makespan end again: one more) the front is the points found
+    so far, ``exact=False``, each a point of the full front; with exactly enough it is
+    the whole front, proven."""
     instance = mpp.load(ROOT / "instances" / "1.json")
     objectives = ("distance_nm", "makespan_h")
     full = exact_front(instance, objectives)
@@ -96,7 +97,29 @@ def test_subsolve_budget_stops_the_search_unproven():
                    for c in cut.points)
     proven = exact_front(instance, objectives, max_subsolves=needed)
     assert proven.exact and proven.points == full.points
-    first = exact_front(instance, objectives, max_subsolves=1)
-    assert first.points == (min(full.points, key=lambda p: (p[1], p[0])),)
+    ends = exact_front(instance, objectives, max_subsolves=2)
+    assert ends.points == (min(full.points), min(full.points, key=lambda p: (p[1], p[0])))
     proven = exact_front(instance, objectives, max_subsolves=needed)
     assert proven.exact and len(proven) == len(full)
+
+
+@pytest.mark.parametrize(("name", "objectives"), [CASES[0], CASES[2], CASES[6], CASES[7]])
+def test_certified_gap_bounds_the_distance_to_the_brute_force_front(name, objectives):
+    """Cut short after 1, 2, ... sub-solves, every brute-force point is within the
+    certified gap (relative, in every objective) of a returned point."""
+    instance = load(name)
+    brute = brute_front(instance, objectives)
+    full = exact_front(instance, objectives)
+    certified_unproven = 0
+    for budget in range(1, full.stats["subsolves"] + len(objectives)):
+        cut = exact_front(instance, objectives, max_subsolves=budget)
+        gap = cut.stats["gap"]
+        if gap is None:  # a lower bound still zero: nothing certified
+            continue
+        certified_unproven += not cut.exact
+        for b in brute:
+            assert any(all(e <= v * (1 + gap) + 1e-9 * max(1.0, v) for e, v in
+                           zip(p, b, strict=True)) for p in cut.points), (budget, gap, b)
+        if cut.exact:
+            assert gap < 1e-3
+    assert certified_unproven, "some cut-short run certifies a finite gap"

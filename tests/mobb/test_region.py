@@ -1,0 +1,76 @@
+"""The search region (local upper bounds) and the lower bound set, against definitions."""
+
+import itertools
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from mpp.mobb.epsilon import certified_gap
+from mpp.mobb.region import INF, LowerBoundSet, inside, split
+
+points3 = st.lists(st.tuples(*[st.integers(0, 6)] * 3), min_size=1, max_size=8)
+points2 = st.lists(st.tuples(*[st.integers(0, 9)] * 2), min_size=1, max_size=8)
+
+
+def _bounds(points):
+    bounds = [(INF,) * len(points[0])]
+    for p in points:
+        bounds = split(bounds, p)
+    return bounds
+
+
+@given(st.one_of(points2, points3))
+def test_local_upper_bounds_describe_the_undominated_region(points):
+    """z lies below some local upper bound exactly when no point is <= z (the search
+    region of Klamroth, Lacour and Vanderpooten), on a grid around the points."""
+    bounds = _bounds(points)
+    for z in itertools.product(range(-1, 11), repeat=len(points[0])):
+        undominated = not any(all(a <= b for a, b in zip(p, z, strict=True)) for p in points)
+        assert undominated == any(inside(z, u) for u in bounds), (z, bounds)
+
+
+@given(st.one_of(points2, points3))
+def test_local_upper_bounds_are_not_redundant(points):
+    """No bound's box lies inside another's."""
+    bounds = _bounds(points)
+    for u, v in itertools.permutations(bounds, 2):
+        assert not all(a <= b for a, b in zip(u, v, strict=True)), (u, v)
+
+
+def test_split_of_one_point_in_three_dimensions():
+    """By hand: the point (1, 2, 3) leaves the three half-spaces below it."""
+    assert sorted(split([(INF,) * 3], (1, 2, 3))) == [
+        (1, INF, INF), (INF, 2, INF), (INF, INF, 3)]
+
+
+plans = st.lists(st.tuples(*[st.integers(1, 30)] * 3), min_size=1, max_size=12)
+regions = st.lists(st.tuples(st.integers(1, 31), st.integers(1, 31),
+                             st.booleans(), st.booleans()), max_size=6)
+
+
+@given(plans, regions, st.data())
+def test_lower_bound_set_covers_every_plan_and_bounds_the_gap(plans, regions, data):
+    """Statements true of a set of plans ("with f2 <= a and f3 <= b, f1 >= the least
+    f1 there", possibly weakened) leave every plan above a corner, and the certified
+    gap of any subset of the plans is at least the epsilon it needs."""
+    lower = LowerBoundSet(tuple(min(p[i] for p in plans) for i in range(3)))
+    for a, b, weaken, infinite in regions:
+        inside_plans = [p[0] for p in plans if p[1] <= a and p[2] <= b]
+        least = min(inside_plans, default=float("inf") if infinite else 100)
+        lower.cut((None, a, b), least - 1 if weaken and least < 100 else least)
+    for p in plans:
+        assert any(all(x >= c for x, c in zip(p, corner, strict=True))
+                   for corner in lower.corners), (p, lower.corners)
+    front = data.draw(st.lists(st.sampled_from(plans), min_size=1, max_size=4))
+    gap = certified_gap(front, lower.corners)
+    assert gap is not None
+    needed = max(min(max((a - b) / b for a, b in zip(f, p, strict=True)) for f in front)
+                 for p in plans)
+    assert gap >= needed - 1e-12
+
+
+def test_gap_by_hand():
+    """Corners (10, 4) and (12, 2); the front {(11, 4), (12, 3)}: the first corner
+    needs 10 % (11 against 10), the second 50 % (3 against 2) or more."""
+    assert certified_gap([(11, 4), (12, 3)], [(10, 4), (12, 2)]) == 0.5
+    assert certified_gap([(11, 4)], [(0, 4)]) is None
