@@ -12,7 +12,8 @@ when no axes are given, and returns the axes; `plot_plan` composes `plot_map` an
 
 from mpp.plotting.front import plot_front
 from mpp.plotting.gantt import plot_gantt
-from mpp.plotting.mission_map import coverage_circle, plot_map
+from mpp.plotting.layers import coverage_circle
+from mpp.plotting.mission_map import plot_map
 from mpp.plotting.plan import plot_plan, save_figure
 
 __all__ = ["coverage_circle", "plot_front", "plot_gantt", "plot_map", "plot_plan",

@@ -28,7 +28,9 @@ LEG_COLOUR = "tab:blue"
 LOITER_COLOUR = "lightgrey"
 RETURN_COLOUR = "tab:purple"
 UAV_PALETTE = ("tab:blue", "tab:purple", "tab:brown", "tab:pink", "tab:cyan", "tab:olive",
-               "navy", "magenta", "teal", "black")
+               "navy", "magenta", "teal", "black", "slateblue", "deepskyblue", "indigo",
+               "sienna", "hotpink", "steelblue", "darkviolet", "darkslategray", "goldenrod",
+               "grey")
 """Route colours, avoiding the red, green and orange of NFZs, tasks and coverage."""
 
 

@@ -31,7 +31,7 @@ def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: float = 150,
 
 
 def plot_plan(instance: Instance, plan: Plan, path: str | os.PathLike, *,
-              dpi: float = 150, force: bool = True) -> Path:
+              dpi: float = 120, force: bool = True) -> Path:
     """Draw the map (`plot_map`) above the Gantt chart (`plot_gantt`) of ``plan`` and
     write them to ``path`` as one image; the title gives the objectives."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -39,11 +39,12 @@ def plot_plan(instance: Instance, plan: Plan, path: str | os.PathLike, *,
 
     verdict = timed_evaluation(instance, plan)
     rows = len(instance.uavs)
-    fig = Figure(figsize=(10, 9 + 0.45 * rows), layout="constrained")
+    gantt = 1.2 + 0.22 * rows
+    fig = Figure(figsize=(11, 6.5 + gantt), layout="constrained")
     FigureCanvasAgg(fig)
-    grid = fig.add_gridspec(2, 1, height_ratios=[7, 1.6 + 0.45 * rows])
-    plot_map(instance, plan, ax=fig.add_subplot(grid[0]))
-    plot_gantt(instance, plan, ax=fig.add_subplot(grid[1]))
+    top, bottom = fig.subfigures(2, 1, height_ratios=[6.5, gantt])  # each its own width
+    plot_gantt(instance, plan, ax=bottom.add_subplot())
+    plot_map(instance, plan, ax=top.add_subplot())  # last: it places labels on the layout
     o = verdict.objectives
     status = "feasible" if verdict.feasible else f"INFEASIBLE ({len(verdict.violations)} "\
         "violations)"
