@@ -25,6 +25,8 @@ from mpp.heuristic import construct, lns_front
 from mpp.io import load_front, load_instance, load_plan, save_front, save_plan
 from mpp.mobb import exact_front
 from mpp.model import OBJECTIVES, Instance, Plan
+from mpp.recommend import recommend
+from mpp.report import write_report
 from mpp.solve import solve, write_solution
 
 load = load_instance
@@ -33,5 +35,6 @@ __all__ = [
     "OBJECTIVES", "Evaluation", "Front", "InfeasibleError", "Instance", "InstanceError",
     "MppError", "NoPlanError", "OutputError", "Plan", "PlanError", "Violation", "construct",
     "evaluate", "exact_front", "generate", "lns_front", "load", "load_front", "load_instance",
-    "load_plan", "nsga2", "optimize", "save_front", "save_plan", "solve", "write_solution",
+    "load_plan", "nsga2", "optimize", "recommend", "save_front", "save_plan", "solve",
+    "write_report", "write_solution",
 ]

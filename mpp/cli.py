@@ -99,6 +99,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--force", action="store_true", help="replace an existing output folder")
     p.set_defaults(run=_solve)
 
+    p = sub.add_parser("report", help="the planner's HTML report of a front")
+    p.add_argument("instance")
+    p.add_argument("front", help="an mpp-front/1 file of the instance")
+    p.add_argument("-o", "--output", required=True, metavar="REPORT.html")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output")
+    p.set_defaults(run=_report)
+
     p = sub.add_parser("generate", help="a random mission, feasible by construction")
     p.add_argument("--tasks", type=int, required=True, metavar="N")
     p.add_argument("--uavs", type=int, required=True, metavar="M")
@@ -307,8 +314,33 @@ def _solve(args: argparse.Namespace) -> int:
     print(format_front(front))
     if not front.exact:
         print("(heuristic: not proven Pareto-optimal)")
+    print(_recommended(front))
     files = write_solution(instance, front, target, force=args.force)
-    print(f"{len(files)} files written to {target}/ (front.json, plans/, pictures/, exports/)")
+    print(f"{len(files)} files written to {target}/ (report.html, front.json, plans/, "
+          "pictures/, exports/)")
+    return EXIT_OK
+
+
+def _recommended(front) -> str:
+    """The line naming the recommended plan and why (`mpp.recommend`)."""
+    from mpp.recommend import recommendation
+
+    chosen = recommendation(front)
+    return f"recommended: plan {chosen.index + 1:02d} ({chosen.reason})"
+
+
+def _report(args: argparse.Namespace) -> int:
+    from mpp.io import load_front
+    from mpp.report import write_report
+
+    instance = load_instance(args.instance)
+    front = load_front(args.front, instance)
+    if front.instance != instance.name:
+        raise MppError(f"{args.front}: a front of instance {front.instance!r}, not "
+                       f"{instance.name!r}")
+    check_file(args.output, force=args.force)  # before any work
+    write_report(instance, front, args.output, force=True)
+    print(f"{args.output}: report of {len(front)} plan(s); {_recommended(front)}")
     return EXIT_OK
 
 

@@ -18,9 +18,10 @@ from mpp.output import write_folder
 
 def write_solution(instance: Instance, front: Front, directory: str | os.PathLike, *,
                    force: bool = False, reference: Front | None = None) -> list[Path]:
-    """Write ``front`` into ``directory``: ``front.json``, ``plans/NN.json``, and per plan
-    a picture (map and Gantt chart), a GeoJSON file and QGroundControl ``.plan`` files,
-    plus ``pictures/front.png`` for two objectives (against ``reference`` when given).
+    """Write ``front`` into ``directory``: ``report.html`` (`mpp.report`), ``front.json``,
+    ``plans/NN.json``, and per plan a picture (map and Gantt chart), a GeoJSON file and
+    QGroundControl ``.plan`` files, plus ``pictures/front.png`` for two objectives
+    (against ``reference`` when given).
 
     The folder appears complete or not at all. An existing one is replaced only with
     ``force`` and only when it is an mpp output holding nothing mpp did not write
@@ -34,8 +35,11 @@ def write_solution(instance: Instance, front: Front, directory: str | os.PathLik
 def _fill(folder: Path, instance: Instance, front: Front, reference: Front | None) -> None:
     from mpp.export import plan_to_geojson, plan_to_qgc
     from mpp.plotting import plot_front, plot_plan, save_figure
+    from mpp.report import write_report
 
     save_front(folder / "front.json", front, instance)
+    if len(front):
+        write_report(instance, front, folder / "report.html")
     for k, plan in enumerate(front.plans, start=1):
         stem = f"{k:02d}"
         write_json(folder / "plans" / f"{stem}.json", plan_to_dict(plan, instance))

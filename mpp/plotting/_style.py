@@ -1,5 +1,6 @@
-"""Shared look of the plots: colours (the paper's: tasks green, NFZs red, coverage
-orange, exact front red, approximation blue, hypervolume gap yellow), labels, axes."""
+"""Shared look of the plots and the report: colours (the paper's: tasks green, NFZs red,
+coverage orange, exact front red, approximation blue, hypervolume gap yellow), labels,
+axes. Colours are hex codes or CSS names, which matplotlib and Bokeh both read."""
 
 from __future__ import annotations
 
@@ -18,16 +19,16 @@ OBJECTIVE_LABELS = {
     "cost": "cost (currency units)",
     "makespan_h": "makespan (h)",
 }
-TASK_COLOUR = "tab:green"
-NFZ_COLOUR = "tab:red"
-COVERAGE_COLOUR = "tab:orange"
-EXACT_COLOUR = "tab:red"
-APPROX_COLOUR = "tab:blue"
+TASK_COLOUR = "#2ca02c"
+NFZ_COLOUR = "#d62728"
+COVERAGE_COLOUR = "#ff7f0e"
+EXACT_COLOUR = "#d62728"
+APPROX_COLOUR = "#1f77b4"
 GAP_COLOUR = "gold"
-LEG_COLOUR = "tab:blue"
+LEG_COLOUR = "#1f77b4"
 LOITER_COLOUR = "lightgrey"
-RETURN_COLOUR = "tab:purple"
-UAV_PALETTE = ("tab:blue", "tab:purple", "tab:brown", "tab:pink", "tab:cyan", "tab:olive",
+RETURN_COLOUR = "#9467bd"
+UAV_PALETTE = ("#1f77b4", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22",
                "navy", "magenta", "teal", "black", "slateblue", "deepskyblue", "indigo",
                "sienna", "hotpink", "steelblue", "darkviolet", "darkslategray", "goldenrod",
                "grey")
