@@ -86,19 +86,21 @@ def _front(front: Front, plans, data: ReportData):
     pairs = [(names[0], names[1])] if len(names) == 2 else list(combinations(names, 2))
     side = FRONT_SIZE if len(names) == 2 else max(150, FRONT_SIZE * 2 // (len(names) - 1))
     figures = {}
-    for x, y in pairs:
+    for n, (x, y) in enumerate(pairs):
+        legend = {} if n else {"legend_label": "recommended"}
         fig = figure(width=side, height=side, tools="pan,wheel_zoom,reset",
                      x_axis_label=objective_label(x), y_axis_label=objective_label(y),
                      name=f"front-{x}-{y}")
         fig.scatter(x, y, source=star, marker="star", size=26, fill_color="gold",
-                    line_color="black", legend_label="recommended")
+                    line_color="black", **legend)
         dots = fig.scatter(x, y, source=plans, size=10, color=APPROX_COLOUR,
                            selection_color="crimson", nonselection_alpha=0.5,
-                           legend_label="Pareto plans (selected red)")
+                           **({} if n else {"legend_label": "plans (selected: red)"}))
         fig.add_tools(HoverTool(renderers=[dots], tooltips=tips),
                       TapTool(renderers=[dots]))
-        fig.legend.location = "top_right"
-        fig.legend.label_text_font_size = "8pt"
+        if not n:
+            fig.legend.location = "top_right"
+            fig.legend.label_text_font_size = "8pt"
         figures[x, y] = fig
     if len(names) == 2:
         return figures[pairs[0]]

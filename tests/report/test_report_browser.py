@@ -93,12 +93,15 @@ def click_point(page, x: float, y: float, figure: str) -> None:
 def test_clicking_a_point_shows_its_plan(browser, make, tmp_path):
     """The recommended plan is shown when the page opens; clicking another plan's point
     of the front shows that plan: one route per flying UAV on the map, its task ids in
-    the Gantt chart, its number in the summary."""
+    the Gantt chart, its number in the summary. No script error; nothing fetched but
+    the file itself."""
     instance, front = make()
     path = write_report(instance, front, tmp_path / "report.html")
     page = browser.new_page(viewport={"width": 1400, "height": 1500})
     errors: list[str] = []
+    fetched: list[str] = []
     page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("request", lambda r: fetched.append(r.url))
     started = time.perf_counter()
     page.goto(path.as_uri())
     page.wait_for_function(READY, timeout=30_000)
@@ -122,6 +125,7 @@ def test_clicking_a_point_shows_its_plan(browser, make, tmp_path):
         t for u in flying for t in front.plans[target].uavs[u].sequence}
     assert f"plan {target + 1:02d}" in summary(page)
     assert not errors
+    assert all(url.startswith(("file:", "data:", "blob:")) for url in fetched), fetched
     OUT.mkdir(exist_ok=True)
     page.screenshot(path=OUT / f"report-{instance.name}.png", full_page=True)
     page.close()
