@@ -9,6 +9,7 @@ Gantt chart. The recommended plan is selected when the page opens.
 from __future__ import annotations
 
 import math
+import re
 from importlib.resources import files
 from itertools import combinations
 
@@ -58,7 +59,20 @@ def report_html(instance: Instance, front: Front, data: ReportData) -> str:
     document = Document()
     document.add_root(page)
     document.js_on_event("document_ready", select)  # show the recommended plan
-    return file_html(document, INLINE, title=f"mpp report: {instance.name}")
+    return _canonical(file_html(document, INLINE, title=f"mpp report: {instance.name}"))
+
+
+_IDS = re.compile(r"\bp\d+\b|[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}")
+
+
+def _canonical(html: str) -> str:
+    """The page with Bokeh's ids (a process-wide counter, random UUIDs) renumbered in
+    order of appearance in the body (BokehJS itself is in the head, untouched), so the
+    same front gives the same bytes, as the rest of `mpp solve`'s folder does."""
+    head, sep, body = html.partition("</head>")
+    ids: dict[str, str] = {}
+    return head + sep + _IDS.sub(lambda m: ids.setdefault(m.group(0), f"p{len(ids) + 1}"),
+                                 body)
 
 
 def _heading(instance: Instance, front: Front, data: ReportData) -> str:
