@@ -238,8 +238,12 @@ def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Names
         values = ", ".join(f"{n}={result.objectives[n]:.3f}" for n in objectives)
         print(f"  point: {values}", file=sys.stderr, flush=True)
 
-    return exact_front(instance, objectives, time_limit=args.time_limit, workers=args.workers,
-                       on_point=progress)
+    if args.time_limit is None:  # proven, however long it takes
+        return exact_front(instance, objectives, workers=args.workers, on_point=progress)
+    from mpp.solve import solve  # anytime: completed by the hybrid if cut short
+
+    return solve(instance, objectives, method="exact", time_limit=args.time_limit,
+                 seed=args.seed, on_point=progress, on_progress=_search_progress(objectives))
 
 
 def _hybrid(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
@@ -367,10 +371,26 @@ def format_front(front) -> str:
     """A table of a front: one row per point."""
     lines = [f"{front.instance}: {len(front)} point(s), method {front.method}, "
              f"exact {str(front.exact).lower()}"]
-    lines.append("  ".join(f"{n:>14}" for n in front.objectives) + "  uavs used")
-    for point, plan in zip(front.points, front.plans, strict=True):
+    from mpp.mobb.region import point_bound
+
+    lower = front.stats.get("lower_bounds")
+    head = [f"{n:>14}" for n in front.objectives]
+    if lower is not None:
+        head += [f"{'bound ' + front.objectives[0]:>20}", f"{'found by':>9}"]
+    lines.append("  ".join(head) + "  uavs used")
+    provenance = front.provenance()
+    for k, (point, plan) in enumerate(zip(front.points, front.plans, strict=True)):
         used = " ".join(u for u, up in plan.uavs.items() if up.sequence)
-        lines.append("  ".join(f"{v:14.4f}" for v in point) + f"  {used}")
+        cells = [f"{v:14.4f}" for v in point]
+        if lower is not None:
+            cells += [f"{point_bound(point, lower):20.4f}", f"{provenance[k]:>9}"]
+        lines.append("  ".join(cells) + f"  {used}")
+    if lower is not None:
+        gap = front.stats.get("gap")
+        lines.append("certified gap: " + ("unbounded (a lower bound is still 0)" if gap is None
+                                          else f"{gap:.2%}") +
+                     f" (every plan is within it, in every objective, of a point above; "
+                     f"lower bound set of {len(lower)} corner(s))")
     return "\n".join(lines)
 
 

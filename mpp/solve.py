@@ -23,8 +23,13 @@ METHODS = ("auto", "exact", "hybrid", "ga")
 EXACT_MAX_TASKS = 12
 """``auto`` tries to prove the front up to this many tasks (docs/benchmarks.md: 12-task
 fronts prove in about 20 s, 18-task ones not in 300 s)."""
-EXACT_SHARE = 0.5
-"""Share of ``auto``'s budget the exact attempt may use before the heuristic takes over."""
+EXACT_SHARE = {"auto": 0.5, "exact": 0.8}
+"""Share of the budget the exact attempt may use before the heuristic takes over."""
+WARM_STEPS_PER_TASK = 20
+"""Steps of the large-neighbourhood search, per task, that warm-start an exact attempt:
+its plans hint every sub-solve (under most bounds one of them is a feasible start)."""
+WARM_SHARE = 0.1
+"""At most this share of the budget goes to the warm start."""
 
 
 def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makespan_h"), *,
@@ -34,13 +39,15 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
           on_progress: Callable[[int, list[tuple[float, ...]]], None] | None = None) -> Front:
     """The Pareto front of ``instance`` within ``time_limit`` seconds in all.
 
-    ``exact``: the epsilon-constraint front (`mpp.mobb`), ``exact: false`` if unproven.
+    ``exact``: the epsilon-constraint front (`mpp.mobb`), warm-started by the hybrid's
+    search; if it is not proven within `EXACT_SHARE` of the budget, the hybrid goes on
+    from its points and the fronts merge (``exact: false``, each point's provenance
+    and the certified gap in ``stats``).
     ``hybrid``: regret insertion and large-neighbourhood search (`mpp.heuristic`).
     ``ga``: the MOGA-CSP seeded with the regret-insertion plans.
-    ``auto``: up to `EXACT_MAX_TASKS` tasks the exact front, if it is proven within
-    `EXACT_SHARE` of the budget; otherwise (and beyond that size) the hybrid for the
-    rest of the budget, seeded with the exact points found. ``max_subsolves`` caps the
-    exact attempt's CP-SAT sub-solves (a budget independent of the machine's speed).
+    ``auto``: ``exact`` up to `EXACT_MAX_TASKS` tasks (half the budget to the proof),
+    ``hybrid`` beyond. ``max_subsolves`` caps the exact attempt's CP-SAT sub-solves
+    (a budget independent of the machine's speed).
 
     Raises `NoPlanError` when no feasible plan was found, `InfeasibleError` when the
     mission is proven to have none.
@@ -55,26 +62,63 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
         raise MppError(f"the time limit must be positive seconds, not {time_limit!r}")
     objectives = tuple(objectives)
     started = time.monotonic()
-    exact = None
+    exact, warm = None, ()
     if method == "exact" or (method == "auto" and len(instance.tasks) <= EXACT_MAX_TASKS):
-        share = 1.0 if method == "exact" else EXACT_SHARE
-        exact = exact_front(instance, objectives, time_limit=share * time_limit,
-                            max_subsolves=max_subsolves, on_point=on_point)
-        if method == "exact" or exact.exact:
+        warm = _warm_start(instance, objectives, time_limit, seed)
+        share = EXACT_SHARE[method]
+        exact = exact_front(instance, objectives,
+                            time_limit=max(0.01, share * time_limit - _since(started)),
+                            max_subsolves=max_subsolves, on_point=on_point, hints=warm)
+        if exact.exact:
             return _found(exact, time_limit)
-    rest = max(0.0, time_limit - (time.monotonic() - started))
+    rest = max(0.0, time_limit - _since(started))
+    seeds = (*exact.plans, *warm) if exact is not None else ()
     if method == "ga":
-        seeds = [p for p in (construct(instance, o) for o in objectives) if p is not None]
+        seeds = (*seeds, *(p for p in (construct(instance, o) for o in objectives)
+                           if p is not None))
         front = nsga2(instance, objectives, seed=seed, params=GAParams.fast(),
                       initial=seeds, time_limit=rest, progress=on_generation).front
     else:
         front, _ = lns_front(instance, objectives, time_limit=rest, seed=seed,
-                             initial=exact.plans if exact else (), progress=on_progress)
+                             initial=seeds, progress=on_progress)
     if exact is not None:
-        front = replace(front, method=f"exact+{front.method}", stats=FrozenMap({
-            **front.stats, "exact_points": len(exact),
-            "exact_subsolves": exact.stats["subsolves"]}))
-    return _found(replace(front, seconds=time.monotonic() - started), time_limit)
+        front = merge(exact, front)
+    return _found(replace(front, seconds=_since(started)), time_limit)
+
+
+def _since(started: float) -> float:
+    return time.monotonic() - started
+
+
+def _warm_start(instance: Instance, objectives: tuple[str, ...], time_limit: float,
+                seed: int) -> tuple:
+    """The plans of a short search (`WARM_STEPS_PER_TASK` steps a task, at most
+    `WARM_SHARE` of the budget): hints for the exact sub-solves."""
+    from mpp.heuristic import lns_front
+
+    front, _ = lns_front(instance, objectives, time_limit=WARM_SHARE * time_limit,
+                         seed=seed, iterations=WARM_STEPS_PER_TASK * len(instance.tasks))
+    return front.plans
+
+
+def merge(exact: Front, heuristic: Front) -> Front:
+    """An unproven exact front completed by a heuristic one: the non-dominated points of
+    both, each with its provenance (``exact`` or the heuristic's method), and the
+    certified gap of the result against the exact run's lower bound set."""
+    from mpp.mobb.region import certified_gap
+
+    found = {p: "exact" for p in exact.points}
+    evaluated = [(dict(zip(exact.objectives, p, strict=True)), plan)
+                 for p, plan in zip(exact.points + heuristic.points,
+                                    exact.plans + heuristic.plans, strict=True)]
+    merged = Front.from_plans(exact.instance, exact.objectives, f"exact+{heuristic.method}",
+                              False, evaluated)
+    lower = exact.stats["lower_bounds"]
+    stats = {**heuristic.stats, "exact_points": len(exact),
+             "exact_subsolves": exact.stats["subsolves"],
+             "provenance": [found.get(p, heuristic.method) for p in merged.points],
+             "lower_bounds": lower, "gap": certified_gap(merged.points, lower)}
+    return replace(merged, stats=FrozenMap(stats))
 
 
 def _found(front: Front, time_limit: float) -> Front:

@@ -21,8 +21,6 @@ OBJECTIVE_SETS = (
     ("cost", "uavs"),
     ("distance_nm", "makespan_h", "fuel_kg"),
 )
-NO_TRIPLE = ("4d",)
-"""4d's fuel/makespan front alone has 61 points; its triple runs past 15 minutes."""
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -41,8 +39,6 @@ def main() -> None:
     for instance_id in args.ids:
         instance = load_instance(ROOT / "instances" / f"{instance_id}.json")
         for objectives in OBJECTIVE_SETS:
-            if len(objectives) == 3 and instance_id in NO_TRIPLE:
-                continue
             front = exact_front(instance, objectives, time_limit=args.time_limit)
             save_front(front_path(instance_id, objectives), front, instance)
             print(f"| {instance_id} | {', '.join(objectives)} | {len(front)} | "

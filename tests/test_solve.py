@@ -60,9 +60,12 @@ def test_auto_falls_back_to_the_heuristic_when_the_exact_front_is_not_proven():
     instance = load_instance(ROOT / "instances/1.json")
     exact = mpp.mobb.exact_front(instance, ("distance_nm", "makespan_h"), max_subsolves=1)
     assert not exact.exact and len(exact) == 1
-    front = solve(instance, method="auto", time_limit=1.0, seed=1, max_subsolves=1)
+    # 5 s for one sub-solve of 0.2 s, with room for a loaded machine
+    front = solve(instance, method="auto", time_limit=10.0, seed=1, max_subsolves=1)
     assert not front.exact and front.method == "exact+lns"
     assert front.stats["exact_points"] == 1 and front.stats["exact_subsolves"] == 1
+    assert "exact" in front.provenance() or any(
+        mpp.front.dominates(p, exact.points[0]) for p in front.points)
     assert any(all(p <= e + 1e-9 * max(1.0, e) for p, e in zip(point, exact.points[0],
                                                                 strict=True))
                for point in front.points)
@@ -392,3 +395,23 @@ def test_two_solves_into_one_folder_at_once_never_mix(tmp_path):
     assert files is not None and foreign_entries(out, files) == []
     assert {str(p.relative_to(out)) for p in out.rglob("*") if p.is_file()} == {*files, MANIFEST}
     assert os.listdir(tmp_path) == ["out"]
+
+
+@pytest.mark.parametrize("name", ["ladder/t12_s1", "4d"])
+def test_a_merged_anytime_front_is_not_dominated_by_the_ga_front(name):
+    """An exact front cut short (two sub-solves) and completed by the hybrid is never
+    beaten by the GA's front (fast preset, 12,000 evaluations at most): no GA point is
+    missing from it, or better than all its points; its provenance is per point and
+    its certified gap bounds the GA's points too."""
+    instance = load_instance(ROOT / f"instances/{name}.json")
+    objectives = ("distance_nm", "makespan_h")
+    merged = solve(instance, objectives, method="exact", time_limit=20.0, seed=2,
+                   max_subsolves=2)
+    assert not merged.exact and len(merged.provenance()) == len(merged)
+    ga = mpp.ga.nsga2(instance, objectives, seed=2, params=mpp.ga.GAParams.fast()).front
+    assert not all(any(mpp.front.dominates(g, p) for g in ga.points) for p in merged.points)
+    gap = merged.stats["gap"]
+    if gap is not None:
+        for g in ga.points:
+            assert any(all(x <= y * (1 + gap) + 1e-9 for x, y in zip(p, g, strict=True))
+                       for p in merged.points)

@@ -15,7 +15,7 @@ per point and one to prove the end.
 All bounds are CP integer values, so ties and steps are exact; each point's reported
 vector is `evaluate`'s. Each finished solve also gives a lower bound ("no plan under
 these bounds has f_1 below LB"); together with the ideal point they form a lower bound
-set, from which `certified_gap` bounds how far any plan can be better than the front
+set, from which `mpp.mobb.region.certified_gap` bounds how far any plan can be better than the front
 returned: the certificate of a front cut short by the time limit.
 """
 
@@ -31,7 +31,7 @@ from mpp.cp.solve import Result, Solver, Status
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
 from mpp.front import Front
-from mpp.mobb.region import INF, LowerBoundSet, inside, split
+from mpp.mobb.region import INF, LowerBoundSet, certified_gap, inside, split
 from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 TIE_TOLERANCE = 1e-4
@@ -83,13 +83,12 @@ class _Search:
             return True
         return self.deadline is not None and time.monotonic() >= self.deadline
 
-    def solve(self, order: tuple[str, ...], bounds: dict[str, int],
-              time_limit: float | None = None) -> Result:
+    def solve(self, order: tuple[str, ...], bounds: dict[str, int]) -> Result:
         """One lexicographic sub-solve of ``order`` (then the first again) under CP
         ``bounds``, hinted with the best known plan that meets them."""
+        time_limit = None
         if self.deadline is not None:
-            remaining = max(0.01, self.deadline - time.monotonic())
-            time_limit = remaining if time_limit is None else min(time_limit, remaining)
+            time_limit = max(0.01, self.deadline - time.monotonic())
         result = self.solver.solve(order + order[:1], bounds, time_limit=time_limit,
                                    workers=self.workers, hint=self._hint(order[0], bounds),
                                    tie=LEXICOGRAPHIC_TIE)
@@ -124,21 +123,16 @@ class _Search:
                                for n, b in zip(self.objectives[1:], bounds, strict=True))
 
     # -------------------------------------------------------------- enumeration
-    def extremes(self, time_limit: float | None) -> None:
-        """Each objective first in turn, each solve within ``time_limit``: both ends of
-        the front and the ideal point early. The first objective's solve is the sweep's
-        unbounded one. The plans are non-dominated points (or, unproven, points that
-        split the search region safely: a plan that dominates one is below it in some
-        objective)."""
-        k = len(self.objectives)
-        for i, name in enumerate(self.objectives):
+    def extremes(self) -> None:
+        """Each objective i >= 2 first in turn: the far ends of an unfinished front and
+        the ideal point for its certificate (objective 1's bound comes from the sweep's
+        first, unbounded solve). The plans are non-dominated points, or, unproven, plans
+        no worse than some point of the front."""
+        for i, name in enumerate(self.objectives[1:], start=1):
             if self.out_of_budget():
                 return
-            if i == 0:
-                result = self._solve_bounds((INF,) * (k - 1), time_limit)
-            else:
-                order = (name,) + tuple(n for n in self.objectives if n != name)
-                result = self.solve(order, {}, time_limit)
+            order = (name,) + tuple(n for n in self.objectives if n != name)
+            result = self.solve(order, {})
             if result.status == Status.INFEASIBLE:
                 return
             if result.bound is not None:
@@ -179,12 +173,11 @@ class _Search:
                 return s
         return None
 
-    def _solve_bounds(self, bounds: tuple[int, ...], time_limit: float | None = None
-                      ) -> Result:
+    def _solve_bounds(self, bounds: tuple[int, ...]) -> Result:
         """The sweep's solve under ``bounds`` on objectives 2..k; its lower bound becomes
         a statement, and a proven answer is kept for reuse."""
         named = {n: b for n, b in zip(self.objectives[1:], bounds, strict=True) if b < INF}
-        result = self.solve(self.objectives, named, time_limit)
+        result = self.solve(self.objectives, named)
         if result.status == Status.INFEASIBLE:
             self.statements.append((self.real_bounds(bounds), float("inf")))
         elif result.bound is not None:
@@ -222,19 +215,8 @@ def _below(value: int) -> int:
     return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
 
-def certified_gap(front: Sequence[Sequence[float]], lower_bounds: Sequence[Sequence[float]]
-                  ) -> float | None:
-    """The guaranteed gap of ``front`` against a lower bound set: every plan of the
-    mission is within this relative amount, in every objective, of a point of
-    ``front`` (None: unbounded, a lower bound is still zero where the front is not)."""
-    gap = LowerBoundSet.__new__(LowerBoundSet)
-    gap.corners = [tuple(c) for c in lower_bounds]
-    value = gap.gap(front)
-    return None if value == float("inf") else value
-
-
 EXTREME_SHARE = 0.1
-"""Share of a bounded run's time each extreme solve (objective i >= 2 first) may take."""
+"""Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""
 
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
@@ -247,8 +229,9 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     On a time limit, Ctrl-C or after ``max_subsolves`` CP-SAT sub-solves (a budget that,
     unlike the clock, stops at the same point on every machine; with an executor, each
     range of f2 has its own) the points found so far come back with ``exact=False``.
-    A bounded run first solves each objective i >= 2 alone (`EXTREME_SHARE` of the time
-    each), so that both ends of the front and the ideal point are known early.
+    A sweep cut short is followed by one solve per objective i >= 2 alone, for the far
+    ends of the front and the ideal point (`EXTREME_SHARE` of the time and one
+    sub-solve of the budget are kept for each).
     ``stats`` holds the lower bound set (``lower_bounds``) and the certified ``gap``.
     ``hints`` (plans, e.g. the heuristic's front) hint the sub-solves. With an
     ``executor``, a 2-objective front is split into ``parts`` ranges of f2 solved
@@ -269,9 +252,15 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
         if executor is not None and len(objectives) == 2 and parts > 1:
             _parallel(search, executor, parts)
         else:
-            if time_limit is not None or max_subsolves is not None:
-                search.extremes(None if time_limit is None else EXTREME_SHARE * time_limit)
+            reserve = len(objectives) - 1  # solves and seconds kept for the extremes
+            if deadline is not None:
+                search.deadline = deadline - reserve * EXTREME_SHARE * time_limit
+            if max_subsolves is not None:
+                search.max_subsolves = max(0, max_subsolves - reserve)
             search.run()
+            search.deadline, search.max_subsolves = deadline, max_subsolves
+            if not search.proven:
+                search.extremes()
     except KeyboardInterrupt:
         interrupted = True
         search.proven = False

@@ -10,7 +10,8 @@ bounds removed by pairwise comparison.
 
 *Lower bound set.* Every finished sub-solve says "every plan with f_i <= b_i (i >= 2)
 has f_1 >= LB". `LowerBoundSet` keeps the minimal corners that such statements, and
-the ideal point, leave for undiscovered plans (in the objectives' own units).
+the ideal point, leave for plans (in the objectives' own units); `certified_gap` and
+`point_bound` read guarantees off them.
 """
 
 from __future__ import annotations
@@ -75,13 +76,23 @@ class LowerBoundSet:
                     if i > 0 and b is not None]
         self.corners = _minimal(out)
 
-    def gap(self, front: Sequence[Sequence[float]]) -> float:
-        """A guaranteed gap of ``front``: the least e such that every plan z has a point
-        p of ``front`` with p_i <= z_i + e * |z_i| for all i (the multiplicative
-        epsilon-indicator, taken at the corners; infinite when a corner has a zero
-        coordinate that the front does not reach, or the front is empty)."""
-        return max((min((_excess(p, c) for p in front), default=float("inf"))
-                    for c in self.corners), default=0.0)
+
+def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]]
+                  ) -> float | None:
+    """The guaranteed gap of ``front`` against a lower bound set's ``corners``: the least
+    e such that every plan z has a point p of ``front`` with p_i <= z_i + e |z_i| for
+    every objective i (the multiplicative epsilon-indicator, taken at the corners).
+    None when unbounded: a corner has a zero coordinate the front does not reach."""
+    value = max((min((_excess(p, c) for p in front), default=float("inf"))
+                 for c in corners), default=0.0)
+    return None if value == float("inf") else value
+
+
+def point_bound(point: Sequence[float], corners: Sequence[Sequence[float]]) -> float:
+    """The least first objective a plan can have while no worse than ``point`` in the
+    others (the proven lower bound behind that point)."""
+    return min([point[0], *(c[0] for c in corners
+                            if all(x <= y for x, y in zip(c[1:], point[1:], strict=True)))])
 
 
 def _excess(p: Sequence[float], c: Sequence[float]) -> float:

@@ -80,10 +80,9 @@ def test_exact_front_matches_brute_force(name, objectives):
 
 def test_subsolve_budget_stops_the_search_unproven():
     """With fewer sub-solves than the proof needs (instance 1: three points, a fourth
-    solve proves that no point remains; a bounded run first solves both ends, and the
-    sweep then meets the makespan end again: one more) the front is the points found
-    so far, ``exact=False``, each a point of the full front; with exactly enough it is
-    the whole front, proven."""
+    solve proves that no point remains; a run cut short spends its last solve on the
+    makespan end: one more) the front is the points found so far, ``exact=False``, each
+    a point of the full front; with enough it is the whole front, proven."""
     instance = mpp.load(ROOT / "instances" / "1.json")
     objectives = ("distance_nm", "makespan_h")
     full = exact_front(instance, objectives)

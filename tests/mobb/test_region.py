@@ -5,8 +5,7 @@ import itertools
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mpp.mobb.epsilon import certified_gap
-from mpp.mobb.region import INF, LowerBoundSet, inside, split
+from mpp.mobb.region import INF, LowerBoundSet, certified_gap, inside, point_bound, split
 
 points3 = st.lists(st.tuples(*[st.integers(0, 6)] * 3), min_size=1, max_size=8)
 points2 = st.lists(st.tuples(*[st.integers(0, 9)] * 2), min_size=1, max_size=8)
@@ -74,3 +73,11 @@ def test_gap_by_hand():
     needs 10 % (11 against 10), the second 50 % (3 against 2) or more."""
     assert certified_gap([(11, 4), (12, 3)], [(10, 4), (12, 2)]) == 0.5
     assert certified_gap([(11, 4)], [(0, 4)]) is None
+
+
+def test_point_bound_by_hand():
+    """Corners (10, 4) and (12, 2): below the point (13, 3) only (12, 2) lies in the
+    second objective, so a plan no worse than it in makespan has f1 >= 12."""
+    assert point_bound((13, 3), [(10, 4), (12, 2)]) == 12
+    assert point_bound((13, 5), [(10, 4), (12, 2)]) == 10
+    assert point_bound((9, 5), [(10, 4)]) == 9  # the point itself is a plan
