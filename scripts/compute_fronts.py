@@ -2,7 +2,7 @@
 
 Writes instances/fronts/<id>__<obj1>__<obj2>[...].json (mpp-front/1) and prints a markdown
 table: instance, objectives, points, sub-solves, seconds.
-Usage: python scripts/compute_fronts.py [--ids 1 2 ...] [--time-limit S]
+Usage: python scripts/compute_fronts.py [--ids 1 2 ...] [--time-limit S] [--objectives a,b,c]
 """
 
 from __future__ import annotations
@@ -32,13 +32,17 @@ def front_path(instance_id: str, objectives: tuple[str, ...]) -> Path:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--ids", nargs="*", default=list(IDS))
-    parser.add_argument("--time-limit", type=float, default=600.0)
+    parser.add_argument("--time-limit", type=float, default=1800.0)
+    parser.add_argument("--objectives", default=None,
+                        help="only this comma-separated objective set (default: all)")
     args = parser.parse_args()
     print("| instance | objectives | points | sub-solves | seconds | exact |")
     print("|---|---|---|---|---|---|")
     for instance_id in args.ids:
         instance = load_instance(ROOT / "instances" / f"{instance_id}.json")
         for objectives in OBJECTIVE_SETS:
+            if args.objectives and ",".join(objectives) != args.objectives:
+                continue
             front = exact_front(instance, objectives, time_limit=args.time_limit)
             save_front(front_path(instance_id, objectives), front, instance)
             print(f"| {instance_id} | {', '.join(objectives)} | {len(front)} | "

@@ -69,12 +69,34 @@ def plot_front(front: PointsLike, exact: PointsLike | None = None,
                 label=f"reference box ({REFERENCE:g} normalised)")
         _staircase(ax, ex, reference, EXACT_COLOUR, ex_label, "s")
         _staircase(ax, pts, reference, APPROX_COLOUR, label, "o")
+    if isinstance(front, Front) and front.stats.get("lower_bounds"):
+        _lower_bounds(ax, front)
     ax.set_xlabel(objective_label(names[0]) if names else "objective 1")
     ax.set_ylabel(objective_label(names[1]) if names else "objective 2")
     ax.grid(True, alpha=0.3)
     ax.autoscale_view()
     ax.legend(fontsize="small")
     return ax
+
+
+def _lower_bounds(ax: Axes, front: Front) -> None:
+    """The lower bound set an exact run proved (its corners, joined as the staircase no
+    plan lies below), with the certified gap in the legend."""
+    corners = np.asarray(front.stats["lower_bounds"], dtype=float)
+    corners = corners[np.isfinite(corners).all(axis=1)]
+    if len(corners) == 0 or corners.shape[1] != 2:
+        return
+    corners = corners[np.argsort(corners[:, 0])]
+    xs, ys = [corners[0, 0]], [max(corners[0, 1], max(p[1] for p in front.points))]
+    for x, y in corners:
+        xs += [x, x]
+        ys += [ys[-1], y]
+    xs.append(max(corners[-1, 0], max(p[0] for p in front.points)))
+    ys.append(ys[-1])
+    gap = front.stats.get("gap")
+    text = "unbounded" if gap is None else f"{gap:.2%}"
+    ax.plot(xs, ys, color="grey", linestyle="--", linewidth=1,
+            label=f"proven lower bounds (certified gap {text})")
 
 
 def _unpack(front: PointsLike, default: str) -> tuple[np.ndarray, tuple[str, ...], str]:

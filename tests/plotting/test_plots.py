@@ -162,3 +162,15 @@ def test_save_figure_refuses_existing_without_force(four_d, tmp_path):
     with pytest.raises(MppError, match="exists already"):
         save_figure(plot_front(exact).figure, out, force=False)
     assert out.read_bytes() == b"old"
+
+
+def test_plot_front_draws_the_proven_lower_bounds(four_d):
+    """A front carrying a lower bound set gets its staircase, through every corner, and
+    the certified gap in the legend."""
+    front = dataclasses.replace(four_d[1], stats={"lower_bounds": [[1200.0, 3.5], [1300.0, 3.0]],
+                                                  "gap": 0.125})
+    ax = plot_front(front)
+    (line,) = [ln for ln in ax.get_lines() if "lower bounds" in ln.get_label()]
+    assert "12.50%" in line.get_label()
+    xy = set(zip(line.get_xdata(), line.get_ydata(), strict=True))
+    assert {(1200.0, 3.5), (1300.0, 3.0)} <= xy
