@@ -122,3 +122,18 @@ def test_certified_gap_bounds_the_distance_to_the_brute_force_front(name, object
         if cut.exact:
             assert gap < 1e-3
     assert certified_unproven, "some cut-short run certifies a finite gap"
+
+
+def test_ranges_on_an_executor_give_the_serial_front():
+    """Split into ranges of makespan solved side by side, instance 4d's front is the
+    serial one, point for point, and proven; its lower bounds certify it as tightly."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    instance = mpp.load(ROOT / "instances" / "4d.json")
+    objectives = ("distance_nm", "makespan_h")
+    serial = exact_front(instance, objectives, workers=2)
+    with ThreadPoolExecutor(2) as pool:
+        split = exact_front(instance, objectives, executor=pool, parts=2, workers=2)
+    assert split.exact and serial.exact
+    assert split.points == serial.points
+    assert split.stats["gap"] < 1e-3
