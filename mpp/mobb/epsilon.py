@@ -89,8 +89,9 @@ class _Search:
         time_limit = None
         if self.deadline is not None:
             time_limit = max(0.01, self.deadline - time.monotonic())
+        hint, meets = self._hint(order[0], bounds)
         result = self.solver.solve(order + order[:1], bounds, time_limit=time_limit,
-                                   workers=self.workers, hint=self._hint(order[0], bounds),
+                                   workers=self.workers, hint=hint, complete_hint=meets,
                                    tie=LEXICOGRAPHIC_TIE)
         self.subsolves += 1
         if result.plan is not None:
@@ -104,16 +105,17 @@ class _Search:
     def key(self, result: Result) -> tuple[int, ...]:
         return tuple(result.cp_values[n] for n in self.objectives)
 
-    def _hint(self, first: str, bounds: dict[str, int]) -> Plan | None:
+    def _hint(self, first: str, bounds: dict[str, int]) -> tuple[Plan | None, bool]:
         """The known plan (found or given) best in ``first`` among those whose values
-        surely meet ``bounds``; else the last point found."""
+        surely meet ``bounds``, and True: CP-SAT gets it completed to every variable, a
+        first solution at once. Else the last point found, and False: CP-SAT repairs it."""
         mm = self.solver.mission
         fits = [(values[first], k, plan) for k, (values, plan) in enumerate(
             [(r.objectives, r.plan) for r in self.found.values()] + self._hint_values)
             if all(values[n] <= b * mm.unit[n] - mm.resolution(n) for n, b in bounds.items())]
         if fits:
-            return min(fits, key=lambda f: f[:2])[2]
-        return next(reversed(self.found.values())).plan if self.found else None
+            return min(fits, key=lambda f: f[:2])[2], True
+        return (next(reversed(self.found.values())).plan if self.found else None), False
 
     def real_bounds(self, bounds: tuple[int, ...]) -> tuple[float | None, ...]:
         """Objective values below which every plan meets CP ``bounds`` (objectives 2..k;
