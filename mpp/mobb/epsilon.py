@@ -28,6 +28,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status
+from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
 from mpp.front import Front
@@ -279,9 +280,14 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     return replace(front, stats=FrozenMap(stats))
 
 
-def _range_job(instance: Instance, objectives: tuple[str, ...], low: int, high: int,
-               deadline: float | None, workers: int | None, max_subsolves: int | None
+def _range_job(mission: dict, objectives: tuple[str, ...], low: int, high: int,
+               remaining: float | None, workers: int | None, max_subsolves: int | None
                ) -> tuple[list[Result], list, int, bool]:
+    """One range of f2, on a worker: ``mission`` is the instance's JSON object (plain data
+    any executor can send, a Dask cluster's too), rebuilt here; ``remaining`` seconds,
+    not a deadline, since another machine's monotonic clock is not this one's."""
+    instance = rebuild(mission)
+    deadline = None if remaining is None else time.monotonic() + remaining
     search = _Search(instance, objectives, deadline, workers, max_subsolves=max_subsolves)
     search.sweep(low, high)
     return list(search.found.values()), search.statements, search.subsolves, search.proven
@@ -307,8 +313,10 @@ def _parallel(search: _Search, executor: Executor, parts: int) -> None:
     step = max(1, (high - low + 1) // parts)
     cuts = [(max(low, high - (k + 1) * step + 1) if k < parts - 1 else low, high - k * step)
             for k in range(parts) if high - k * step >= low]
-    futures = [executor.submit(_range_job, search.instance, search.objectives, lo, hi,
-                               search.deadline, search.workers, search.max_subsolves)
+    mission = payload(search.instance)
+    remaining = None if search.deadline is None else search.deadline - time.monotonic()
+    futures = [executor.submit(_range_job, mission, search.objectives, lo, hi,
+                               remaining, search.workers, search.max_subsolves)
                for lo, hi in cuts]
     for future in futures:
         results, statements, subsolves, proven = future.result()
