@@ -8,6 +8,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from mpp.cache import Cache
 from mpp.errors import InfeasibleError, MppError, NoPlanError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.io import load_instance, load_plan
@@ -15,6 +16,8 @@ from mpp.model import OBJECTIVES, Instance
 from mpp.output import check_file, check_folder
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+SCHEDULER_HELP = ("a Dask scheduler (e.g. tcp://10.0.0.5:8786) to run independent work on "
+                  "(pip install 'mpp[dask]'; docs/distributed.md)")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -68,6 +71,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                         "fronts) or 'paper' (population 1000); default fast")
     p.add_argument("--repair", action="store_true",
                    help="GA: complete infeasible plans with CP-SAT (mpp.cp.complete)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help=SCHEDULER_HELP)
     p.add_argument("-o", "--output", metavar="FRONT.json", help="write the front here")
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
     p.set_defaults(run=_front)
@@ -96,6 +100,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--time-limit", type=float, default=60.0, metavar="S",
                    help="seconds in all (default 60)")
     p.add_argument("--seed", type=int, default=0, help="seed of the heuristic / GA")
+    p.add_argument("--scheduler", metavar="ADDRESS", help=SCHEDULER_HELP)
+    p.add_argument("--searches", type=int, default=None, metavar="N",
+                   help="the hybrid as N independent searches side by side, merged (on "
+                        "the cluster, or on N local processes; default with --scheduler: "
+                        "one per worker thread)")
     p.add_argument("--force", action="store_true", help="replace an existing output folder")
     p.set_defaults(run=_solve)
 
@@ -105,6 +114,37 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("-o", "--output", required=True, metavar="REPORT.html")
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
     p.set_defaults(run=_report)
+
+    p = sub.add_parser("compare", help="a campaign: methods x seeds on missions against "
+                                       "their exact fronts (the paper's Table 10)")
+    p.add_argument("instances", nargs="+", metavar="INSTANCE")
+    p.add_argument("--seeds", type=int, default=10, metavar="N", help="seeds 0..N-1 (default 10)")
+    p.add_argument("--objectives", default="distance_nm,makespan_h",
+                   help="comma-separated objectives (default: distance_nm,makespan_h)")
+    p.add_argument("--methods", default="ga",
+                   help="comma-separated, of ga, ga-repair, hybrid (default: ga)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help=SCHEDULER_HELP)
+    p.add_argument("--processes", type=int, default=None, metavar="N",
+                   help="without --scheduler: N local worker processes (default 1)")
+    p.add_argument("--fronts", metavar="DIR",
+                   help="stored fronts DIR/<instance stem>__<objectives joined by __>.json, "
+                        "used where present instead of computing them")
+    p.add_argument("--cache", metavar="DIR",
+                   help="cache of proven exact fronts (default ~/.cache/mpp/fronts)")
+    p.add_argument("--no-cache", action="store_true", help="neither read nor write the cache")
+    p.add_argument("--exact-time-limit", type=float, default=300.0, metavar="S",
+                   help="seconds per exact front before the best known front is used "
+                        "(default 300)")
+    p.add_argument("--max-subsolves", type=int, default=None, metavar="N",
+                   help="CP-SAT sub-solves per exact front (a machine-independent budget)")
+    p.add_argument("--generations", type=int, default=None, metavar="G",
+                   help="GA generation cap (default: GAParams.fast's 60)")
+    p.add_argument("--iterations", type=int, default=2000, metavar="N",
+                   help="steps of a hybrid run (default 2000)")
+    p.add_argument("-o", "--output", metavar="DIR", default=None,
+                   help="output folder (default: out/compare)")
+    p.add_argument("--force", action="store_true", help="replace an existing output folder")
+    p.set_defaults(run=_compare)
 
     p = sub.add_parser("generate", help="a random mission, feasible by construction")
     p.add_argument("--tasks", type=int, required=True, metavar="N")
@@ -122,6 +162,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.set_defaults(run=_generate)
 
     args = parser.parse_args(argv)
+    args.argv = None if argv is None else list(argv)[1:]
     try:
         return args.run(args)
     except InfeasibleError as exc:  # a well-formed mission without a plan: say why
@@ -218,6 +259,8 @@ def _front(args: argparse.Namespace) -> int:
     objectives = _objective_list(args.objectives)
     if args.output:
         check_file(args.output, force=args.force)  # before any work
+    if args.scheduler and args.method == "ga":
+        raise MppError("--scheduler: applies to --method exact and hybrid, not ga")
     if args.method == "exact":
         front = _exact(instance, objectives, args)
     elif args.method == "hybrid":
@@ -239,18 +282,24 @@ def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Names
         print(f"  point: {values}", file=sys.stderr, flush=True)
 
     if args.time_limit is None:  # proven, however long it takes
-        return exact_front(instance, objectives, workers=args.workers, on_point=progress)
+        from mpp.distributed import Pool
+
+        with Pool(args.scheduler) as pool:
+            return exact_front(instance, objectives, workers=args.workers, on_point=progress,
+                               executor=pool.executor)
     from mpp.solve import solve  # anytime: completed by the hybrid if cut short
 
     return solve(instance, objectives, method="exact", time_limit=args.time_limit,
-                 seed=args.seed, on_point=progress, on_progress=_search_progress(objectives))
+                 seed=args.seed, on_point=progress, on_progress=_search_progress(objectives),
+                 scheduler=args.scheduler)
 
 
 def _hybrid(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):
     from mpp.solve import solve
 
     return solve(instance, objectives, method="hybrid", time_limit=args.time_limit or 60.0,
-                 seed=args.seed, on_progress=_search_progress(objectives))
+                 seed=args.seed, on_progress=_search_progress(objectives),
+                 scheduler=args.scheduler)
 
 
 def _search_progress(objectives: tuple[str, ...]):
@@ -314,7 +363,8 @@ def _solve(args: argparse.Namespace) -> int:
           f"{args.time_limit:g} s)", file=sys.stderr, flush=True)
     front = solve(instance, objectives, method=args.method, time_limit=args.time_limit,
                   seed=args.seed, on_point=on_point, on_generation=on_generation,
-                  on_progress=_search_progress(objectives))
+                  on_progress=_search_progress(objectives), scheduler=args.scheduler,
+                  searches=_positive(args.searches, "--searches"))
     print(format_front(front))
     if not front.exact:
         print("(heuristic: not proven Pareto-optimal)")
@@ -345,6 +395,70 @@ def _report(args: argparse.Namespace) -> int:
     check_file(args.output, force=args.force)  # before any work
     write_report(instance, front, args.output, force=True)
     print(f"{args.output}: report of {len(front)} plan(s); {_recommended(front)}")
+    return EXIT_OK
+
+
+def _positive(value: int | None, option: str) -> int | None:
+    if value is not None and value < 1:
+        raise MppError(f"{option}: must be 1 or more, not {value}")
+    return value
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from mpp.compare import METHODS, compare, write_campaign
+    from mpp.compare.references import default_cache, stored
+    from mpp.compare.report import summary_rows
+    from mpp.ga import GAParams
+
+    objectives = _objective_list(args.objectives)
+    methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
+    for m in methods:
+        if m not in METHODS:
+            raise MppError(f"--methods: unknown method {m!r} (known: {', '.join(METHODS)})")
+    if not methods or len(set(methods)) != len(methods):
+        raise MppError("--methods: give one or more distinct methods")
+    for value, option in ((args.seeds, "--seeds"), (args.iterations, "--iterations"),
+                          (args.generations, "--generations"), (args.processes, "--processes"),
+                          (args.max_subsolves, "--max-subsolves")):
+        _positive(value, option)
+    if args.exact_time_limit is not None and not args.exact_time_limit > 0:
+        raise MppError(f"--exact-time-limit: must be positive seconds, not "
+                       f"{args.exact_time_limit:g}")
+    target = Path(args.output or Path("out") / "compare")
+    check_folder(target, force=args.force)  # before any work
+    missions: dict[str, Instance] = {}
+    references = {}
+    for path in args.instances:
+        label = Path(path).stem
+        if label in missions:
+            raise MppError(f"{path}: a second mission named {label!r} (file stems label "
+                           "the missions: rename one)")
+        missions[label] = load_instance(path)
+        front_file = Path(args.fronts or "") / f"{label}__{'__'.join(objectives)}.json"
+        if args.fronts and front_file.is_file():
+            references[label] = stored(front_file, missions[label], objectives)
+    changes = {} if args.generations is None else {"generations": args.generations}
+    campaign = compare(missions, objectives, seeds=range(args.seeds), methods=methods,
+                       ga_params=GAParams.fast(**changes), iterations=args.iterations,
+                       references=references,
+                       cache=None if args.no_cache else Cache(args.cache) if args.cache
+                       else default_cache(),
+                       exact_time_limit=args.exact_time_limit,
+                       max_subsolves=args.max_subsolves, scheduler=args.scheduler,
+                       processes=args.processes, progress=True)
+    for label, ref in campaign.references.items():
+        if not ref.proven:
+            print(f"{label}: exact front not proven within its budget; compared against "
+                  "the best known front", file=sys.stderr)
+    print(f"{'mission':<12}{'method':<11}{'median gap':>12}{'max gap':>11}  reached")
+    for r in summary_rows(campaign):
+        print(f"{r['instance']:<12}{r['method']:<11}{r['median_gap']:12.2e}"
+              f"{r['max_gap']:11.2e}  {r['reached']}/{r['runs']}")
+    command = "mpp compare " + " ".join(sys.argv[2:] if args.argv is None else args.argv)
+    files = write_campaign(campaign, target, force=args.force, command=command.strip())
+    print(f"{len(campaign.runs)} runs in {campaign.seconds:.1f} s on {campaign.workers} "
+          f"worker(s); {len(files)} files written to {target}/ (table.md, table.csv, "
+          "runs.csv, fronts/, summary.png)")
     return EXIT_OK
 
 

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Sequence
+from contextlib import ExitStack
 from dataclasses import replace
 
+from mpp.distributed import Pool
 from mpp.errors import MppError, NoPlanError
 from mpp.front import Front
 from mpp.model import FrozenMap, Instance
@@ -36,7 +38,8 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
           method: str = "auto", time_limit: float = 60.0, seed: int = 0,
           max_subsolves: int | None = None, on_point: Callable | None = None,
           on_generation: Callable | None = None,
-          on_progress: Callable[[int, list[tuple[float, ...]]], None] | None = None) -> Front:
+          on_progress: Callable[[int, list[tuple[float, ...]]], None] | None = None,
+          scheduler: str | None = None, searches: int | None = None) -> Front:
     """The Pareto front of ``instance`` within ``time_limit`` seconds in all.
 
     ``exact``: the epsilon-constraint front (`mpp.mobb`), warm-started by the hybrid's
@@ -49,11 +52,18 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
     ``hybrid`` beyond. ``max_subsolves`` caps the exact attempt's CP-SAT sub-solves
     (a budget independent of the machine's speed).
 
+    ``scheduler`` (a Dask scheduler address) or ``searches`` (local processes) run
+    independent work side by side: the exact front's ranges of f2 (two objectives), and
+    the hybrid as ``searches`` independent searches (default: one per worker thread) whose
+    fronts are merged (`mpp.heuristic.parallel`; ``on_progress`` is then not called).
+    Without either, everything runs in this process.
+
     Raises `NoPlanError` when no feasible plan was found, `InfeasibleError` when the
     mission is proven to have none.
     """
     from mpp.ga import GAParams, nsga2
     from mpp.heuristic import construct, lns_front
+    from mpp.heuristic.parallel import split_lns_front
     from mpp.mobb import exact_front
 
     if method not in METHODS:
@@ -62,25 +72,32 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
         raise MppError(f"the time limit must be positive seconds, not {time_limit!r}")
     objectives = tuple(objectives)
     started = time.monotonic()
-    exact, warm = None, ()
-    if method == "exact" or (method == "auto" and len(instance.tasks) <= EXACT_MAX_TASKS):
-        warm = _warm_start(instance, objectives, time_limit, seed)
-        share = EXACT_SHARE[method]
-        exact = exact_front(instance, objectives,
-                            time_limit=max(0.01, share * time_limit - _since(started)),
-                            max_subsolves=max_subsolves, on_point=on_point, hints=warm)
-        if exact.exact:
-            return _found(exact, time_limit)
-    rest = max(0.0, time_limit - _since(started))
-    seeds = (*exact.plans, *warm) if exact is not None else ()
-    if method == "ga":
-        seeds = (*seeds, *(p for p in (construct(instance, o) for o in objectives)
-                           if p is not None))
-        front = nsga2(instance, objectives, seed=seed, params=GAParams.fast(),
-                      initial=seeds, time_limit=rest, progress=on_generation).front
-    else:
-        front, _ = lns_front(instance, objectives, time_limit=rest, seed=seed,
-                             initial=seeds, progress=on_progress)
+    with ExitStack() as stack:
+        pool = stack.enter_context(Pool(scheduler, searches)) if scheduler or searches else None
+        exact, warm = None, ()
+        if method == "exact" or (method == "auto" and len(instance.tasks) <= EXACT_MAX_TASKS):
+            warm = _warm_start(instance, objectives, time_limit, seed)
+            share = EXACT_SHARE[method]
+            exact = exact_front(instance, objectives,
+                                time_limit=max(0.01, share * time_limit - _since(started)),
+                                max_subsolves=max_subsolves, on_point=on_point, hints=warm,
+                                executor=pool.executor if pool else None)
+            if exact.exact:
+                return _found(exact, time_limit)
+        rest = max(0.0, time_limit - _since(started))
+        seeds = (*exact.plans, *warm) if exact is not None else ()
+        if method == "ga":
+            seeds = (*seeds, *(p for p in (construct(instance, o) for o in objectives)
+                               if p is not None))
+            front = nsga2(instance, objectives, seed=seed, params=GAParams.fast(),
+                          initial=seeds, time_limit=rest, progress=on_generation).front
+        elif pool is None:
+            front, _ = lns_front(instance, objectives, time_limit=rest, seed=seed,
+                                 initial=seeds, progress=on_progress)
+        else:
+            front = split_lns_front(instance, objectives, pool,
+                                    searches=searches or pool.workers, seed=seed,
+                                    time_limit=rest, initial=seeds)
     if exact is not None:
         front = merge(exact, front)
     return _found(replace(front, seconds=_since(started)), time_limit)
