@@ -131,7 +131,8 @@ class Pool:
 
         futures = self._client.map(job, list(payloads), retries=RETRIES, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
-        for future, result in dask_completed(futures, with_results=True):
+        for future, result in dask_completed(futures, loop=self._client.loop,
+                                             with_results=True):
             yield index[future.key], result
 
     def _local_map(self, job: Callable, payloads: Sequence[Any]) -> Iterator[tuple[int, Any]]:
