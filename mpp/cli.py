@@ -281,6 +281,9 @@ def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Names
         values = ", ".join(f"{n}={result.objectives[n]:.3f}" for n in objectives)
         print(f"  point: {values}", file=sys.stderr, flush=True)
 
+    if args.scheduler and len(objectives) != 2:
+        print("  note: --scheduler splits two-objective fronts only; this one is solved "
+              "here", file=sys.stderr)
     if args.time_limit is None:  # proven, however long it takes
         from mpp.distributed import Pool
 
