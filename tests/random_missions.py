@@ -348,7 +348,7 @@ def check_optima(instance: Instance, reference: Brute, objectives: Sequence[str]
 
 
 def check_front(instance: Instance, reference: Brute, objectives: Sequence[str], *,
-                time_limit: float = 300.0, workers: int | None = None) -> list[dict]:
+                time_limit: float | None = 300.0, workers: int | None = None) -> list[dict]:
     """`mpp.exact_front` against the brute-force front (tests/mobb/test_exact_front.py's
     rule): every brute point matched, no exact point beaten, every point `evaluate`'s."""
     from mpp.mobb import exact_front

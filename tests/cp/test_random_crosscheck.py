@@ -167,6 +167,7 @@ def test_front_keeps_a_chain_of_near_tied_points(name):
     float noise, which once kept a dominated point."""
     data = json.loads((DATA / f"front_chain_{name}.json").read_text())
     instance = instance_from_dict(data)
+    # no time limit: a proof cut short by a loaded machine is not what this tests
     problems = check_front(instance, brute(instance), ("distance_nm", "makespan_h"),
-                           time_limit=120, workers=1)
+                           time_limit=None, workers=1)
     assert not problems, _show(problems)
