@@ -22,9 +22,11 @@ With FT_u the flight time of UAV u, MODEL.md's sums are linear in FT_u and in th
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+import numpy as np
 from ortools.sat.python import cp_model
 
 from mpp.cp.precheck import pair_obstacles, reach
@@ -41,6 +43,18 @@ def _ceil(x: float) -> int:
 
 def _floor(x: float) -> int:
     return math.floor(x + _EPS)
+
+
+def _longest_paths(size: int, edges: list[tuple[int, int, int]]) -> np.ndarray | None:
+    """``D[i, j]``: the least ``x[j] - x[i]`` that difference constraints ``x[j] - x[i] >=
+    c`` (edges ``(i, j, c)``) imply, -inf if none; None if they contradict each other."""
+    dist = np.full((size, size), -np.inf)
+    np.fill_diagonal(dist, 0.0)
+    for i, j, c in edges:
+        dist[i, j] = max(dist[i, j], c)
+    for k in range(size):
+        dist = np.maximum(dist, dist[:, k, None] + dist[None, k, :])
+    return None if (np.diag(dist) > 0).any() else dist
 
 
 def _rate_scale(rates: list[float], limit: int = 10**4) -> int:
@@ -65,6 +79,9 @@ class Arc:
     hours: float
     length_nm: float
     literal: cp_model.IntVar
+    wait_units: int
+    """The least loiter (CP units) the time network forces on this leg: how much the
+    least gap between the two tasks' starts exceeds task, leg and rounding."""
 
 
 @dataclass
@@ -150,6 +167,7 @@ class MissionModel:
                 if uav.type in gcs.types and geo.point_covered[g, base]:
                     self.gcs[u, g] = m.new_bool_var(f"gcs_{uav.id}_{gcs.id}")
 
+        self.min_diff = self._time_network()
         self.arcs: list[Arc] = []
         self.legs: dict[tuple[int, int, int], cp_model.IntVar] = {}
         """``legs[u, i, j]``: UAV u flies from node i to node j (any profile)."""
@@ -211,9 +229,10 @@ class MissionModel:
                 lits = []
                 for name, prof in uav.profiles.items():
                     hours = length / prof.speed_kt
-                    lit = self._leg_literal(u, i, j, task_of, hours, name)
-                    if lit is not None:
-                        self.arcs.append(Arc(u, i, j, name, hours, length, lit))
+                    leg = self._leg_literal(u, i, j, task_of, hours, name)
+                    if leg is not None:
+                        lit, wait = leg
+                        self.arcs.append(Arc(u, i, j, name, hours, length, lit, wait))
                         lits.append(lit)
                 if lits:
                     arc = m.new_bool_var(f"arc_{uav.id}_{i}_{j}")
@@ -223,35 +242,64 @@ class MissionModel:
         m.add_circuit(circuit)
 
     def _leg_literal(self, u: int, i: int, j: int, task_of: dict[int, int], hours: float,
-                     profile: str) -> cp_model.IntVar | None:
-        """The literal of leg i -> j flown with ``profile``, its timing posted; None if
-        the leg can never be flown in time (two fixed tasks too close)."""
+                     profile: str) -> tuple[cp_model.IntVar, int] | None:
+        """The literal of leg i -> j flown with ``profile``, its timing posted, and its
+        forced loiter (`Arc.wait_units`); None if the leg can never be flown in time: the
+        least time it needs exceeds what the time network (`min_diff`) allows."""
         inst, m, q = self.instance, self.model, self.time_unit_h
         name = f"leg_{inst.uavs[u].id}_{i}_{j}_{profile}"
         if i == DEPOT:  # first leg: departure = start - hours >= 0
             t = task_of[j]
             if self.fixed_units[t] is not None and inst.tasks[t].window[0] < hours - 1e-7:
                 return None
+            least = _ceil((hours - self.offset[t]) / q)
+            if least > self._latest(t):
+                return None
             lit = m.new_bool_var(name)
-            m.add(self.start[t] >= _ceil((hours - self.offset[t]) / q)).only_enforce_if(lit)
+            m.add(self.start[t] >= least).only_enforce_if(lit)
             m.add(self.departure[u] == self.start[t] + _floor((self.offset[t] - hours) / q)
                   ).only_enforce_if(lit)
-            return lit
+            return lit, 0
         a = task_of[i]
         end_a = self.offset[a] + inst.tasks[a].duration_h
         if j == DEPOT:  # return leg
             lit = m.new_bool_var(name)
             m.add(self.return_time[u] == self.start[a] + _ceil((end_a + hours) / q)
                   ).only_enforce_if(lit)
-            return lit
+            return lit, 0
         b = task_of[j]
-        gap = end_a + hours - self.offset[b]
         if self.fixed_units[a] is not None and self.fixed_units[b] is not None:
             if inst.tasks[b].window[0] - inst.tasks[a].window[1] - hours < -1e-7:
                 return None
+        least = _ceil((end_a + hours - self.offset[b]) / q)
+        if self.min_diff is not None and least > -self.min_diff[b, a]:
+            return None
         lit = m.new_bool_var(name)
-        m.add(self.start[b] - self.start[a] >= _ceil(gap / q)).only_enforce_if(lit)
-        return lit
+        m.add(self.start[b] - self.start[a] >= least).only_enforce_if(lit)
+        wait = 0 if self.min_diff is None else max(0, int(self.min_diff[a, b]) - least)
+        return lit, wait
+
+    def _latest(self, t: int) -> float:
+        """The latest start of task t (CP units) the time network allows."""
+        origin = len(self.instance.tasks)
+        return self.horizon if self.min_diff is None else -self.min_diff[t, origin]
+
+    def _time_network(self) -> np.ndarray | None:
+        """Least differences between task starts (CP units; the last index is time 0)
+        implied by the fixed starts, the horizon and, unless in explain mode (where they
+        are guarded), the Allen dependencies; None if these contradict each other."""
+        n = len(self.instance.tasks)
+        edges = []
+        for t in range(n):
+            low = self.fixed_units[t] if self.fixed_units[t] is not None else 0
+            high = self.fixed_units[t] if self.fixed_units[t] is not None else self.horizon
+            edges += [(n, t, low), (t, n, -high)]
+        if not self.explain:
+            for _, tl, tr, op, c in self._allen_differences():
+                edges.append((tl, tr, c))
+                if op == "==":
+                    edges.append((tr, tl, -c))
+        return _longest_paths(n + 1, edges)
 
     # --------------------------------------------------------------- GCS rules
     def _gcs_constraints(self) -> None:
@@ -285,22 +333,33 @@ class MissionModel:
 
     # ------------------------------------------------------------ dependencies
     def _dependencies(self) -> None:
-        inst, m, q = self.instance, self.model, self.time_unit_h
-        n_uavs = len(inst.uavs)
+        inst, m = self.instance, self.model
         for dep in inst.dependencies:
+            if dep.type not in ("same_uav", "diff_uav"):
+                continue
             a, b = inst.task_index[dep.a], inst.task_index[dep.b]
             group = f"{dep.type}({dep.a}, {dep.b})"
+            for u in range(len(inst.uavs)):
+                xa, xb = self.x.get((a, u)), self.x.get((b, u))
+                if dep.type == "same_uav":
+                    if xa is not None and xb is not None:
+                        self._guard(m.add(xa == xb), group)
+                    elif xa is not None or xb is not None:
+                        self._guard(m.add((xa if xa is not None else xb) == 0), group)
+                elif xa is not None and xb is not None:
+                    self._guard(m.add_bool_or([~xa, ~xb]), group)
+        for group, tl, tr, op, c in self._allen_differences():
+            diff = self.start[tr] - self.start[tl]
+            self._guard(m.add(diff >= c) if op == "<=" else m.add(diff == c), group)
+
+    def _allen_differences(self) -> Iterator[tuple[str, int, int, str, int]]:
+        """Each Allen condition as ``S[tr] - S[tl] (op) c`` in CP units (op ``<=`` means
+        ``>=`` c, rounded up; ``==`` rounded to the nearest unit), with its group."""
+        inst, q = self.instance, self.time_unit_h
+        for dep in inst.dependencies:
             if dep.type in ("same_uav", "diff_uav"):
-                for u in range(n_uavs):
-                    xa, xb = self.x.get((a, u)), self.x.get((b, u))
-                    if dep.type == "same_uav":
-                        if xa is not None and xb is not None:
-                            self._guard(m.add(xa == xb), group)
-                        elif xa is not None or xb is not None:
-                            self._guard(m.add((xa if xa is not None else xb) == 0), group)
-                    elif xa is not None and xb is not None:
-                        self._guard(m.add_bool_or([~xa, ~xb]), group)
                 continue
+            a, b = inst.task_index[dep.a], inst.task_index[dep.b]
             point = {
                 "start_a": (a, self.offset[a]),
                 "end_a": (a, self.offset[a] + inst.tasks[a].duration_h),
@@ -310,11 +369,8 @@ class MissionModel:
             for lhs, op, rhs in ALLEN_CONDITIONS[dep.type]:
                 (tl, cl), (tr, cr) = point[lhs], point[rhs]
                 # real: S[tl] q + cl (op) S[tr] q + cr
-                diff = self.start[tr] - self.start[tl]
-                if op == "<=":
-                    self._guard(m.add(diff >= _ceil((cl - cr) / q)), group)
-                else:
-                    self._guard(m.add(diff == round((cl - cr) / q)), group)
+                c = _ceil((cl - cr) / q) if op == "<=" else round((cl - cr) / q)
+                yield f"{dep.type}({dep.a}, {dep.b})", tl, tr, op, c
 
     # ------------------------------------------------------ objectives, limits
     def _objectives_and_limits(self) -> None:
@@ -328,8 +384,11 @@ class MissionModel:
                      "cost": q / ks["cost"]}
         for u in range(len(uavs)):
             m.add(self.flight_time[u] == self.return_time[u] - self.departure[u])
-            # redundant but strong for the LP: flight time = legs + tasks + loiter >= legs + tasks
-            busy = sum(_floor(a.hours / q) * a.literal for a in self.arcs if a.u == u)
+            # redundant but strong for the LP: flight time = legs + tasks + loiter >= legs +
+            # tasks + the loiter the time network forces (its rounding slack on purpose: a
+            # bound exactly tight in CP units makes CP-SAT's propagation crawl)
+            busy = sum((_floor(a.hours / q) + a.wait_units) * a.literal
+                       for a in self.arcs if a.u == u)
             busy += sum(_floor(tasks[t].duration_h / q) * self.x[t, u] for t in self.nodes[u])
             m.add(self.flight_time[u] >= busy)
         dist_u = [ _ceil(uav.loiter.speed_kt * ks["distance_nm"]) * self.flight_time[u]
