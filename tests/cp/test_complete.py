@@ -25,7 +25,7 @@ def test_repeated_call_is_a_cache_hit_with_the_same_plan(five):
     """The second call with the same fixed decisions solves nothing and returns the same
     plan, also when the unfixed decisions (profiles) differ."""
     inst, data = five
-    completer = Completer(inst, "distance_nm")
+    completer = Completer(inst, "distance_nm", time_limit=None)  # a loaded machine must not matter
     reference = plan_from_dict(data, inst)
     first = completer.complete(reference)
     assert first is not None and completer.solves == 1 and completer.hits == 0
@@ -45,7 +45,7 @@ def test_fixed_decisions_are_kept(five):
     worse than the reference."""
     inst, data = five
     reference = plan_from_dict(data, inst)
-    completer = Completer(inst, "distance_nm")
+    completer = Completer(inst, "distance_nm", time_limit=None)  # a loaded machine must not matter
     completed = completer.complete(reference, ("assignments", "orders", "gcss"))
     verdict = evaluate(inst, completed)
     assert verdict.feasible, verdict.violations
@@ -64,7 +64,7 @@ def test_impossible_fix_returns_none(five):
     order that breaks a dependency (T3 must overlap T7, which follows T6) is None too,
     and so is its repetition, from the cache."""
     inst, data = five
-    completer = Completer(inst, "distance_nm")
+    completer = Completer(inst, "distance_nm", time_limit=None)  # a loaded machine must not matter
     no_sensor = copy.deepcopy(data)  # T6 is a MAP task; R1 (URAV) has no MAP sensor
     no_sensor["tasks"]["T6"]["uavs"]["R1"] = no_sensor["tasks"]["T6"]["uavs"].pop("M1")
     no_sensor["tasks"]["T6"]["uavs"]["R1"]["sensor"] = "EOIR_VIDEO"
