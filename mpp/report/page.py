@@ -77,6 +77,10 @@ def _canonical(html: str) -> str:
 
 def _heading(instance: Instance, front: Front, data: ReportData) -> str:
     kind = "exact (proven)" if front.exact else "heuristic (not proven)"
+    if "lower_bounds" in front.stats:  # an exact run's certificate (docs/exact.md)
+        gap = front.stats.get("gap")
+        kind += "; certified gap " + ("unbounded" if gap is None else f"{gap:.2%}") + \
+            " (every plan of the mission is within it, in every objective, of a plan here)"
     k = data.recommendation.index
     return (f"<h2>mpp report: {instance.name}</h2><p>{len(front)} Pareto plans on "
             f"{', '.join(front.objectives)}; method {front.method}, {kind}. "

@@ -73,3 +73,20 @@ def test_report_data_has_every_plan_once():
             assert set(data.tasks["uavs"][i].split()) == set(
                 plan.tasks[data.tasks["id"][i]].uavs)
     assert data.plans["distance_nm"] == [p[0] for p in front.points]
+
+
+def test_report_states_the_certified_gap(tmp_path):
+    """A front with an exact run's lower bound set says its certified gap in the
+    heading; one without (a heuristic's) says nothing of one."""
+    import dataclasses
+
+    from mpp.report import write_report
+
+    instance = load_instance(INSTANCE)
+    front = load_front(FRONT, instance)
+    certified = dataclasses.replace(front, exact=False, method="exact+lns", stats={
+        "lower_bounds": [[2250.0, 7.0]], "gap": 0.0305})
+    write_report(instance, certified, tmp_path / "c.html")
+    assert "certified gap 3.05%" in (tmp_path / "c.html").read_text(encoding="utf-8")
+    write_report(instance, dataclasses.replace(front, stats={}), tmp_path / "h.html")
+    assert "certified gap" not in (tmp_path / "h.html").read_text(encoding="utf-8")
