@@ -408,6 +408,9 @@ def test_a_merged_anytime_front_is_not_dominated_by_the_ga_front(name):
     merged = solve(instance, objectives, method="exact", time_limit=20.0, seed=2,
                    max_subsolves=2)
     assert not merged.exact and len(merged.provenance()) == len(merged)
+    for point, plan in zip(merged.points, merged.plans, strict=True):  # MODEL.md's judge
+        verdict = mpp.evaluate(instance, plan)
+        assert verdict.feasible and point == tuple(verdict.objectives[n] for n in objectives)
     ga = mpp.ga.nsga2(instance, objectives, seed=2, params=mpp.ga.GAParams.fast()).front
     assert not all(any(mpp.front.dominates(g, p) for g in ga.points) for p in merged.points)
     gap = merged.stats["gap"]
