@@ -298,17 +298,19 @@ def _range_job(mission: dict, objectives: tuple[str, ...], low: int, high: int,
 def _parallel(search: _Search, executor: Executor, parts: int) -> None:
     """Split the 2-objective front into ranges of f2 between its two extreme points."""
     f1, f2 = search.objectives
-    top = search.solve((f1, f2), {})  # min f1, then f2: the largest f2 on the front
+    top = search._solve_bounds((INF,))  # min f1, then f2: the largest f2 on the front
     if top.status != Status.OPTIMAL:
         search.proven = False
     if top.plan is None:
         return
-    search.statements.append(((None, None), top.bound))
     bottom = search.solve((f2, f1), {})
     if bottom.status != Status.OPTIMAL:
         search.proven = False
     if bottom.bound is not None:
         search.ideal[1] = max(0.0, bottom.bound)
+    if bottom.plan is None:  # cut short before the makespan end: no ranges to split
+        search.proven = False
+        return
     low, high = bottom.cp_values[f2], _below(top.cp_values[f2])
     if high < low:
         return
