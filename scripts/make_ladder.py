@@ -21,7 +21,8 @@ from mpp.io import write_json
 
 ROOT = Path(__file__).resolve().parent.parent
 LADDER = ROOT / "instances" / "ladder"
-SIZES = ((6, 4, 2, 2), (12, 6, 3, 4), (18, 8, 3, 6), (25, 10, 4, 8), (50, 20, 5, 10), (100, 30, 6, 20))
+SIZES = ((6, 4, 2, 2), (12, 6, 3, 4), (18, 8, 3, 6), (25, 10, 4, 8), (50, 20, 5, 10),
+         (100, 30, 6, 20))
 """(tasks, UAVs, GCSs, NFZs) of each rung."""
 SEEDS = (1, 2, 3)
 
