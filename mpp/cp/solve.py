@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 
 from ortools.sat.python import cp_model
@@ -46,11 +46,16 @@ class Result:
     bound: float | None
     cp_values: Mapping[str, int] | None
     seconds: float
+    proven_stages: int = 0
+    """How many lexicographic stages, from the first, were proven optimal."""
 
     @property
     def objectives(self) -> Mapping[str, float] | None:
         return self.evaluation.objectives if self.evaluation else None
 
+
+MIN_STAGE_SECONDS = 1.0
+"""The least time a capped later stage gets (see `Solver.solve`)."""
 
 HINT_SHARE = 0.2
 """At most this share of a solve's time limit goes to completing its hint."""
@@ -106,12 +111,17 @@ class Solver:
               time_limit: float | None = None, workers: int | None = None,
               hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = (),
               tie: float = 0.0, complete_hint: bool = False,
+              stage_effort: float | None = None,
               on_solution: OnSolution | None = None) -> Result:
         """Minimise ``objective`` lexicographically under CP-unit ``bounds``; the later
         stages keep the first objective within ``tie`` (relative) of its optimum, so that
         rounding noise in it cannot cost the next one (repeat the first objective at the
-        end to take its best value among those). ``on_solution`` hears of each solution of
-        the first stage."""
+        end to take its best value among those). With ``stage_effort``, each later stage
+        may spend at most that multiple of the first stage's seconds (at least
+        `MIN_STAGE_SECONDS`; CP-SAT's deterministic limit is not held to in its presolve
+        and LP workers, so the cap is on the clock); a stage cut short ends the solve with
+        its plan (``proven_stages`` counts the stages proven). ``on_solution`` hears of
+        each solution of the first stage."""
         began = time.perf_counter()
         objective = tuple(objective)
         for name in objective + tuple(bounds or ()):
@@ -130,31 +140,37 @@ class Solver:
             model.add_assumptions(assumptions)
         solver = cp_model.CpSolver()
         configure(solver, workers)
-        status, bound_units, values = cp_model.UNKNOWN, None, None
+        status, bound_units, values, proven = cp_model.UNKNOWN, None, None, 0
+        stage_cap = math.inf
         for k, name in enumerate(objective):
+            limit = stage_cap
             if time_limit is not None:
-                remaining = time_limit - (time.perf_counter() - began)
-                solver.parameters.max_time_in_seconds = max(0.01, remaining)
+                limit = min(limit, time_limit - (time.perf_counter() - began))
+            if limit < math.inf:
+                solver.parameters.max_time_in_seconds = max(0.01, limit)
             model.minimize(mm.objective[name])
             reporter = None if on_solution is None or k > 0 else _Reporter(
                 mm.objective[name], mm.unit[name], began, on_solution)
             status = solver.solve(model, reporter)
             if k == 0 and status != cp_model.INFEASIBLE:
                 bound_units = solver.best_objective_bound  # valid with or without a plan
+            if k == 0 and stage_effort is not None:
+                stage_cap = max(MIN_STAGE_SECONDS, stage_effort * solver.wall_time)
             if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 break
             values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
             solution = self._decode(solver, objective[: k + 1], tuple(bounds or ()))
             if status != cp_model.OPTIMAL:
                 break
+            proven += 1
             slack = int(tie * abs(values[name])) if k == 0 else 0
             model.add(mm.objective[name] <= values[name] + slack)
-            model.clear_hints()
-            self._add_hint(model, solution)
-        return self._result(objective, status, values, bound_units, solution if values else None,
-                            time.perf_counter() - began, len(objective))
+            _hint_solution(model, solver)  # every variable: the next stage's first solution
+        return replace(self._result(objective, status, values, bound_units,
+                                    solution if values else None, time.perf_counter() - began),
+                       proven_stages=proven)
 
-    def _result(self, objective, status, values, bound_units, plan, seconds, stages) -> Result:
+    def _result(self, objective, status, values, bound_units, plan, seconds) -> Result:
         mm = self.mission
         first = objective[0]
         if values is None:
@@ -250,10 +266,7 @@ class Solver:
         configure(solver, workers, time_limit)
         if solver.solve(fixed) not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             return
-        model.clear_hints()
-        values = solver.response_proto.solution
-        model.proto.solution_hint.vars.extend(range(len(values)))
-        model.proto.solution_hint.values.extend(values)
+        _hint_solution(model, solver)
 
     def _add_hint(self, model: cp_model.CpModel, plan: Plan) -> None:
         """Hint the decisions of ``plan`` (assignments, legs, profiles, GCSs)."""
@@ -284,6 +297,14 @@ class Solver:
             if not task.fixed and task.id in plan.tasks:
                 model.add_hint(mm.start[t], math.ceil(plan.tasks[task.id].start_h
                                                       / mm.time_unit_h - 1e-9))
+
+
+def _hint_solution(model: cp_model.CpModel, solver: cp_model.CpSolver) -> None:
+    """Hint ``solver``'s last solution of ``model`` (or of a copy), every variable."""
+    model.clear_hints()
+    values = solver.response_proto.solution
+    model.proto.solution_hint.vars.extend(range(len(values)))
+    model.proto.solution_hint.values.extend(values)
 
 
 def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping[str, float]

@@ -1,7 +1,9 @@
 """The exact Pareto front by epsilon-constraint over the CP-SAT model.
 
 Every sub-solve is lexicographic: minimise f_1, then f_2, ..., f_k, then f_1 again, with
-f_i <= b_i for i >= 2. Its plan is non-dominated. The bounds come from the local upper
+f_i <= b_i for i >= 2. Its plan is non-dominated. Only the first stage's proof is needed:
+the later stages are capped (`STAGE_EFFORT`), and a plan they leave dominated is dropped
+when the point that beats it turns up below it. The bounds come from the local upper
 bounds of the points found so far (`mpp.mobb.region`): each open bound u either holds a
 new point (which splits it) or is proven empty. A solve is skipped when an earlier one
 under looser bounds returned a plan that meets the tighter ones, or none: its answer is
@@ -26,6 +28,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 
+from mpp.cp.floors import floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status
 from mpp.distributed import payload, rebuild
@@ -37,6 +40,11 @@ from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 TIE_TOLERANCE = 1e-4
 """Relative step of the epsilon bound below a point (see `_below`)."""
+
+STAGE_EFFORT = 1.0
+"""Each later lexicographic stage starts with as much time as the first took: the first
+stage's optimum is the proof; a plan the later ones leave dominated is found again
+below it (`_Search.stage_effort`)."""
 
 LEXICOGRAPHIC_TIE = 1e-4
 """Slack on earlier objectives in each lexicographic sub-solve: CP rounding differs by
@@ -72,10 +80,19 @@ class _Search:
     ideal: list[float] = field(default_factory=list)
     subsolves: int = 0
     proven: bool = True
+    stage_effort: float = field(init=False)
+    """The later stages' time cap, as a multiple of the first stage's seconds
+    (`Solver.solve`); from `STAGE_EFFORT`, doubled whenever a point it left unrefined
+    turns out dominated."""
+    unrefined: set[tuple[int, ...]] = field(default_factory=set)
+    """Points whose later stages were cut short: possibly dominated, they are dropped
+    when a later point is no worse (f1 up to the tie)."""
 
     def __post_init__(self) -> None:
         self.solver = Solver(self.instance)
-        self.ideal = [0.0] * len(self.objectives)  # every objective is non-negative
+        self.stage_effort = STAGE_EFFORT
+        low = floors(self.solver.mission)  # the certificate's ideal point before any solve
+        self.ideal = [low[n] for n in self.objectives]
         self._hint_values = [(evaluate(self.instance, p).objectives, p) for p in self.hints]
 
     # ------------------------------------------------------------------ solves
@@ -91,12 +108,21 @@ class _Search:
         if self.deadline is not None:
             time_limit = max(0.01, self.deadline - time.monotonic())
         hint, meets = self._hint(order[0], bounds)
-        result = self.solver.solve(order + order[:1], bounds, time_limit=time_limit,
+        stages = order + order[:1]
+        result = self.solver.solve(stages, bounds, time_limit=time_limit,
                                    workers=self.workers, hint=hint, complete_hint=meets,
-                                   tie=LEXICOGRAPHIC_TIE)
+                                   tie=LEXICOGRAPHIC_TIE, stage_effort=self.stage_effort)
         self.subsolves += 1
         if result.plan is not None:
             key = self.key(result)
+            beaten = {k for k in self.unrefined if k != key and _dominates(key, k)}
+            if beaten:  # a stage was cut that should have gone on
+                self.stage_effort *= 2
+                self.unrefined -= beaten
+                for k in beaten:
+                    self.found.pop(k, None)
+            if 1 <= result.proven_stages < len(stages):
+                self.unrefined.add(key)
             if key not in self.found:
                 self.found[key] = result
                 if self.on_point is not None:
@@ -139,7 +165,7 @@ class _Search:
             if result.status == Status.INFEASIBLE:
                 return
             if result.bound is not None:
-                self.ideal[i] = max(0.0, result.bound)
+                self.ideal[i] = max(self.ideal[i], result.bound)
 
     def run(self) -> None:
         """Open local upper bounds until none is left or the budget ends."""
@@ -156,7 +182,7 @@ class _Search:
                     self.proven = False
                     return
                 result = self._solve_bounds(bounds)
-                if result.status not in (Status.OPTIMAL, Status.INFEASIBLE):
+                if not settled(result):
                     self.proven = False
                     return
                 answer = self.solved[-1]
@@ -185,7 +211,7 @@ class _Search:
             self.statements.append((self.real_bounds(bounds), float("inf")))
         elif result.bound is not None:
             self.statements.append((self.real_bounds(bounds), result.bound))
-        if result.status in (Status.OPTIMAL, Status.INFEASIBLE):
+        if settled(result):
             self.solved.append(_Solved(bounds, None if result.plan is None
                                        else self.key(result)))
         return result
@@ -195,7 +221,7 @@ class _Search:
         limit = high
         while not self.out_of_budget():
             result = self._solve_bounds((limit,))
-            if result.status not in (Status.OPTIMAL, Status.INFEASIBLE):
+            if not settled(result):
                 self.proven = False
                 return
             if result.plan is None or result.cp_values[self.objectives[1]] < low:
@@ -208,6 +234,20 @@ class _Search:
         for bounds, first in self.statements:
             lower.cut(bounds, first)
         return lower
+
+
+def settled(result: Result) -> bool:
+    """Whether a sub-solve answers its bounds: proven empty, or its first stage proven
+    optimal. Its plan then attains the least f1 under them, which is all the enumeration
+    needs; the later stages only make the plan non-dominated sooner."""
+    return result.status == Status.INFEASIBLE or result.proven_stages >= 1
+
+
+def _dominates(a: tuple[int, ...], b: tuple[int, ...]) -> bool:
+    """Whether key ``a`` is no worse than ``b``, f1 up to the lexicographic tie (a later
+    stage's plan may sit anywhere within it)."""
+    return a[0] <= b[0] + max(1, int(LEXICOGRAPHIC_TIE * abs(b[0]))) and all(
+        x <= y for x, y in zip(a[1:], b[1:], strict=True))
 
 
 def _below(value: int) -> int:
@@ -299,15 +339,15 @@ def _parallel(search: _Search, executor: Executor, parts: int) -> None:
     """Split the 2-objective front into ranges of f2 between its two extreme points."""
     f1, f2 = search.objectives
     top = search._solve_bounds((INF,))  # min f1, then f2: the largest f2 on the front
-    if top.status != Status.OPTIMAL:
+    if not settled(top):
         search.proven = False
     if top.plan is None:
         return
     bottom = search.solve((f2, f1), {})
-    if bottom.status != Status.OPTIMAL:
+    if not settled(bottom):
         search.proven = False
     if bottom.bound is not None:
-        search.ideal[1] = max(0.0, bottom.bound)
+        search.ideal[1] = max(search.ideal[1], bottom.bound)
     if bottom.plan is None:  # cut short before the makespan end: no ranges to split
         search.proven = False
         return

@@ -137,3 +137,31 @@ def test_ranges_on_an_executor_give_the_serial_front():
     assert split.exact and serial.exact
     assert split.points == serial.points
     assert split.stats["gap"] < 1e-3
+
+
+def test_later_stages_cut_short_still_give_the_brute_force_front(monkeypatch):
+    """With every stage after the first cut at once (0.01 s), each sub-solve
+    still proves its least f1, which is all the enumeration needs: the fronts are the
+    brute force's, proven, at the price of more sub-solves (the dominated plans left by
+    the cut stages are found again below them, and the cap doubles each time)."""
+    import mpp.cp.solve
+    import mpp.mobb.epsilon
+
+    extra = 0
+    for name, objectives in CASES:
+        instance = load(name)
+        full = exact_front(instance, objectives)
+        monkeypatch.setattr(mpp.cp.solve, "MIN_STAGE_SECONDS", 0.0)
+        monkeypatch.setattr(mpp.mobb.epsilon, "STAGE_EFFORT", 1e-6)
+        cut = exact_front(instance, objectives)
+        monkeypatch.undo()
+        assert cut.exact
+        brute = brute_front(instance, objectives)
+        for b in brute:
+            assert any(no_worse(e, b) for e in cut.points), (name, b)
+        for e in cut.points:
+            assert not any(beats(b, e) for b in brute), (name, e)
+        for point, plan in zip(cut.points, cut.plans, strict=True):
+            assert point == tuple(evaluate(instance, plan).objectives[n] for n in objectives)
+        extra += cut.stats["subsolves"] - full.stats["subsolves"]
+    assert extra > 0, "the cut stages left dominated plans to find again"
