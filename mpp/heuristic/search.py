@@ -11,6 +11,7 @@ archived plan best for its weights if that beats its own. Every feasible plan me
 
 from __future__ import annotations
 
+import math
 import random
 import time
 from collections.abc import Callable, Sequence
@@ -90,12 +91,14 @@ class SearchStats:
     seconds: float
 
 
-def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: float = 60.0,
+def lns_front(instance: Instance, objectives: Sequence[str], *,
+              time_limit: float | None = None,
               seed: int = 0, iterations: int | None = None, initial: Sequence[Plan] = (),
               progress: Callable[[int, list[tuple[float, ...]]], None] | None = None
               ) -> tuple[Front, SearchStats]:
     """The non-dominated plans a ruin-and-recreate search finds within ``time_limit``
-    seconds (or ``iterations`` steps, which makes it independent of the machine).
+    seconds or ``iterations`` steps, whichever ends first. Steps alone (no time limit)
+    make it independent of the machine; neither means 60 s.
 
     ``initial`` plans (e.g. an exact front's) join the archive. ``progress(steps,
     points)`` is called about once a second with the archive's points so far.
@@ -104,6 +107,8 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
     for name in objectives:
         if name not in OBJECTIVES:
             raise MppError(f"unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
+    if time_limit is None:
+        time_limit = math.inf if iterations is not None else 60.0
     started = time.perf_counter()
     deadline = started + time_limit
     rng = random.Random(seed)
@@ -144,7 +149,7 @@ def lns_front(instance: Instance, objectives: Sequence[str], *, time_limit: floa
     last_report = time.perf_counter()
     while runs and (iterations is None or done < iterations):
         now = time.perf_counter()
-        if iterations is None and now >= deadline:
+        if now >= deadline:
             break
         run = runs[done % len(runs)]
         if run.stale >= ADOPT_AFTER:
