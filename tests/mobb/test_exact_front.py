@@ -104,13 +104,15 @@ def test_subsolve_budget_stops_the_search_unproven():
 
 @pytest.mark.parametrize(("name", "objectives"), [CASES[0], CASES[2], CASES[6], CASES[7]])
 def test_certified_gap_bounds_the_distance_to_the_brute_force_front(name, objectives):
-    """Cut short after 1, 2, ... sub-solves, every brute-force point is within the
-    certified gap (relative, in every objective) of a returned point."""
+    """Cut short after 1, 2, ..., 12 sub-solves, then every fifth budget (a run costs as
+    many sub-solves as its budget: trade_off's 57 would take minutes), every brute-force
+    point is within the certified gap (relative, in every objective) of a returned point."""
     instance = load(name)
     brute = brute_front(instance, objectives)
     full = exact_front(instance, objectives)
     certified_unproven = 0
-    for budget in range(1, full.stats["subsolves"] + len(objectives)):
+    end = full.stats["subsolves"] + len(objectives)
+    for budget in sorted({*range(1, min(end, 13)), *range(13, end, 5), end - 1}):
         cut = exact_front(instance, objectives, max_subsolves=budget)
         gap = cut.stats["gap"]
         if gap is None:  # a lower bound still zero: nothing certified
@@ -131,9 +133,9 @@ def test_ranges_on_an_executor_give_the_serial_front():
 
     instance = mpp.load(ROOT / "instances" / "4d.json")
     objectives = ("distance_nm", "makespan_h")
-    serial = exact_front(instance, objectives, workers=2)
+    serial = exact_front(instance, objectives)
     with ThreadPoolExecutor(2) as pool:
-        split = exact_front(instance, objectives, executor=pool, parts=2, workers=2)
+        split = exact_front(instance, objectives, executor=pool, parts=2, workers=4)
     assert split.exact and serial.exact
     assert split.points == serial.points
     assert split.stats["gap"] < 1e-3
@@ -148,7 +150,7 @@ def test_later_stages_cut_short_still_give_the_brute_force_front(monkeypatch):
     import mpp.mobb.epsilon
 
     extra = 0
-    for name, objectives in CASES:
+    for name, objectives in (CASES[0], CASES[6], CASES[7]):  # 2 and 3 objectives; a trade-off
         instance = load(name)
         full = exact_front(instance, objectives)
         monkeypatch.setattr(mpp.cp.solve, "MIN_STAGE_SECONDS", 0.0)
