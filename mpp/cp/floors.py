@@ -44,14 +44,19 @@ def floors(mission: MissionModel) -> dict[str, float]:
         best = way_in[t, arc.u]
         for name, value in cheapest.items():
             best[name] = min(best[name], value)
+    by_task: dict[int, list[dict[str, float]]] = defaultdict(list)
+    for (t, _), best in way_in.items():
+        by_task[t].append(best)
     out = dict.fromkeys(OBJECTIVES, 0.0)
-    for name in SUMMED:
-        for t, task in enumerate(inst.tasks):
-            costs = sorted(v[name] for (tt, _), v in way_in.items() if tt == t)
-            out[name] += sum(costs[: task.uavs_required])
+    for t, task in enumerate(inst.tasks):
+        for name in SUMMED:
+            out[name] += sum(sorted(v[name] for v in by_task[t])[: task.uavs_required])
+    flyers_of: dict[int, list[int]] = defaultdict(list)
+    for t, u in mission.x:
+        flyers_of[t].append(u)
     tables = {u: reach(inst, u).hours for u in {u for _, u in mission.x}}
     for t, task in enumerate(inst.tasks):
-        flyers = [u for (tt, u) in mission.x if tt == t]
+        flyers = flyers_of[t]
         if not flyers:
             continue
         start = task.window[0] if task.fixed else min(
