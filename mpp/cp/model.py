@@ -25,6 +25,7 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import NamedTuple
 
 import numpy as np
 from ortools.sat.python import cp_model
@@ -57,6 +58,11 @@ def _longest_paths(size: int, edges: list[tuple[int, int, int]]) -> np.ndarray |
     return None if (np.diag(dist) > 0).any() else dist
 
 
+def _weighted(terms: list[tuple[int, cp_model.IntVar]]) -> cp_model.LinearExpr:
+    """The linear expression sum(coefficient * variable) of ``terms``."""
+    return cp_model.LinearExpr.weighted_sum([v for _, v in terms], [c for c, _ in terms])
+
+
 def _rate_scale(rates: list[float], limit: int = 10**4) -> int:
     """The least integer k <= limit making every rate * k an integer (else ``limit``)."""
     k = 1
@@ -82,6 +88,17 @@ class Arc:
     wait_units: int
     """The least loiter (CP units) the time network forces on this leg: how much the
     least gap between the two tasks' starts exceeds task, leg and rounding."""
+
+
+class _LegTiming(NamedTuple):
+    """The CP timing of one UAV's legs flown with one profile, as nested lists ``[i][j]``
+    over its nodes (0 = base); see `MissionModel._leg_timing`."""
+
+    hours: list[list[float]]
+    kept: list[list[bool]]
+    least: list[list[int]]
+    departure: list[int]
+    wait: list[list[int]]
 
 
 @dataclass
@@ -166,11 +183,16 @@ class MissionModel:
             for g, gcs in enumerate(inst.gcss):
                 if uav.type in gcs.types and geo.point_covered[g, base]:
                     self.gcs[u, g] = m.new_bool_var(f"gcs_{uav.id}_{gcs.id}")
+        self.uav_gcss = [[g for g in range(len(inst.gcss)) if (u, g) in self.gcs]
+                         for u in range(len(uavs))]
+        """``uav_gcss[u]``: the GCSs that may control UAV u (by type and base coverage)."""
 
         self.min_diff = self._time_network()
         self.arcs: list[Arc] = []
         self.legs: dict[tuple[int, int, int], cp_model.IntVar] = {}
         """``legs[u, i, j]``: UAV u flies from node i to node j (any profile)."""
+        self.leg_covered: dict[int, np.ndarray] = {}
+        """``leg_covered[u][g, i, j]``: GCS g covers UAV u's leg from node i to node j."""
         self.departure = [m.new_int_var(0, H, f"dep_{u.id}") for u in uavs]
         self.return_time = [m.new_int_var(0, 2 * H, f"ret_{u.id}") for u in uavs]
         self.flight_time = [m.new_int_var(0, 2 * H, f"ft_{u.id}") for u in uavs]
@@ -192,7 +214,8 @@ class MissionModel:
         geo, uav = inst.geometry, inst.uavs[u]
         tasks = inst.tasks
         nodes = self.nodes[u]
-        if not nodes or not any((u, g) in self.gcs for g in range(len(inst.gcss))):
+        options = self.uav_gcss[u]
+        if not nodes or not options:
             m.add(self.fly[u] == 0)
             for t in nodes:
                 m.add(self.x[t, u] == 0)
@@ -200,9 +223,6 @@ class MissionModel:
             m.add(self.return_time[u] == 0)
             m.add(self.flight_time[u] == 0)
             return
-        base = geo.base_point[u]
-        point_out = {DEPOT: base} | {k + 1: geo.exit_point[t] for k, t in enumerate(nodes)}
-        point_in = {DEPOT: base} | {k + 1: geo.entry_point[t] for k, t in enumerate(nodes)}
         task_of = {k + 1: t for k, t in enumerate(nodes)}
         for var in (self.departure[u], self.return_time[u]):
             m.add(var == 0).only_enforce_if(~self.fly[u])
@@ -210,7 +230,6 @@ class MissionModel:
         for k, t in task_of.items():
             circuit.append((k, k, ~self.x[t, u]))
             m.add_implication(self.x[t, u], self.fly[u])
-        n_nodes = len(nodes) + 1
         intervals = []
         for t in nodes:
             size = max(0, _floor(tasks[t].duration_h / q) - 1)
@@ -218,71 +237,77 @@ class MissionModel:
                 self.start[t], size, self.x[t, u], f"iv_{tasks[t].id}_{uav.id}"))
         m.add_no_overlap(intervals)
 
-        for i in range(n_nodes):
-            for j in range(n_nodes):
-                if i == j or (i == DEPOT and j == DEPOT):
+        out_points = np.array([geo.base_point[u], *(geo.exit_point[t] for t in nodes)])
+        in_points = np.array([geo.base_point[u], *(geo.entry_point[t] for t in nodes)])
+        self.leg_covered[u] = geo.leg_covered[np.ix_(options, out_points, in_points)]
+        flown = self.leg_covered[u].any(axis=0)
+        np.fill_diagonal(flown, False)
+        length = np.where(flown, geo.length_nm[np.ix_(out_points, in_points)], 0.0)
+        timings = {name: self._leg_timing(nodes, length / prof.speed_kt)
+                   for name, prof in uav.profiles.items()}
+        lengths = length.tolist()
+        for i, j in zip(*(axis.tolist() for axis in np.nonzero(flown)), strict=True):
+            lits = []
+            for name, timing in timings.items():
+                if not timing.kept[i][j]:
                     continue
-                length = float(geo.length_nm[point_out[i], point_in[j]])
-                if not any(geo.leg_covered[g, point_out[i], point_in[j]]
-                           for g in range(len(inst.gcss)) if (u, g) in self.gcs):
-                    continue
-                lits = []
-                for name, prof in uav.profiles.items():
-                    hours = length / prof.speed_kt
-                    leg = self._leg_literal(u, i, j, task_of, hours, name)
-                    if leg is not None:
-                        lit, wait = leg
-                        self.arcs.append(Arc(u, i, j, name, hours, length, lit, wait))
-                        lits.append(lit)
-                if lits:
-                    arc = m.new_bool_var(f"arc_{uav.id}_{i}_{j}")
-                    m.add(sum(lits) == arc)
-                    circuit.append((i, j, arc))
-                    self.legs[u, i, j] = arc
+                lit = m.new_bool_var(f"leg_{uav.id}_{i}_{j}_{name}")
+                self._post_leg(u, i, j, task_of, timing, lit)
+                self.arcs.append(Arc(u, i, j, name, timing.hours[i][j], lengths[i][j], lit,
+                                     timing.wait[i][j]))
+                lits.append(lit)
+            if lits:
+                arc = m.new_bool_var(f"arc_{uav.id}_{i}_{j}")
+                m.add(sum(lits) == arc)
+                circuit.append((i, j, arc))
+                self.legs[u, i, j] = arc
         m.add_circuit(circuit)
 
-    def _leg_literal(self, u: int, i: int, j: int, task_of: dict[int, int], hours: float,
-                     profile: str) -> tuple[cp_model.IntVar, int] | None:
-        """The literal of leg i -> j flown with ``profile``, its timing posted, and its
-        forced loiter (`Arc.wait_units`); None if the leg can never be flown in time: the
+    def _leg_timing(self, nodes: list[int], hours: np.ndarray) -> _LegTiming:
+        """The CP timing of every leg between the base (node 0) and ``nodes`` flown in
+        ``hours``, and which legs can be flown in time at all: a leg is dropped when the
         least time it needs exceeds what the time network (`min_diff`) allows."""
-        inst, m, q = self.instance, self.model, self.time_unit_h
-        name = f"leg_{inst.uavs[u].id}_{i}_{j}_{profile}"
+        inst, q = self.instance, self.time_unit_h
+        offset = np.array([0.0, *(self.offset[t] for t in nodes)])
+        end = offset + np.array([0.0, *(inst.tasks[t].duration_h for t in nodes)])
+        fixed = np.array([False, *(inst.tasks[t].fixed for t in nodes)])
+        windows = [inst.tasks[t].window or (0.0, 0.0) for t in nodes]  # read where fixed
+        opens = np.array([0.0, *(w[0] for w in windows)])
+        closes = np.array([0.0, *(w[1] for w in windows)])
+        # legs between tasks a -> b: S[b] - S[a] >= least; a first leg (row 0): S[b] >=
+        # least; a return leg (column 0): return = S[a] + least
+        least = np.ceil((end[:, None] + hours - offset[None, :]) / q - _EPS)
+        least[0, :] = np.ceil((hours[0, :] - offset) / q - _EPS)
+        least[:, 0] = np.ceil((end + hours[:, 0]) / q - _EPS)
+        departure = np.floor((offset - hours[0, :]) / q + _EPS)
+        kept = ~(fixed[:, None] & fixed[None, :] & (opens[None, :] - closes[:, None] - hours
+                                                    < -1e-7))
+        kept[0, :] = ~(fixed & (opens < hours[0, :] - 1e-7))
+        kept[:, 0] = True
+        wait = np.zeros_like(least)
+        if self.min_diff is None:
+            kept[0, :] &= least[0, :] <= self.horizon
+        else:
+            index = np.array([len(inst.tasks), *nodes])  # the origin stands for the base
+            diff = self.min_diff[np.ix_(index, index)]
+            kept[1:, 1:] &= least[1:, 1:] <= -diff[1:, 1:].T
+            kept[0, :] &= least[0, :] <= -diff[:, 0]
+            wait[1:, 1:] = np.maximum(0.0, diff[1:, 1:] - least[1:, 1:])
+        return _LegTiming(hours.tolist(), kept.tolist(), least.astype(np.int64).tolist(),
+                          departure.astype(np.int64).tolist(), wait.astype(np.int64).tolist())
+
+    def _post_leg(self, u: int, i: int, j: int, task_of: dict[int, int], timing: _LegTiming,
+                  lit: cp_model.IntVar) -> None:
+        """Post the timing of leg i -> j of UAV u, enforced by ``lit``."""
+        m, least = self.model, timing.least[i][j]
         if i == DEPOT:  # first leg: departure = start - hours >= 0
             t = task_of[j]
-            if self.fixed_units[t] is not None and inst.tasks[t].window[0] < hours - 1e-7:
-                return None
-            least = _ceil((hours - self.offset[t]) / q)
-            if least > self._latest(t):
-                return None
-            lit = m.new_bool_var(name)
             m.add(self.start[t] >= least).only_enforce_if(lit)
-            m.add(self.departure[u] == self.start[t] + _floor((self.offset[t] - hours) / q)
-                  ).only_enforce_if(lit)
-            return lit, 0
-        a = task_of[i]
-        end_a = self.offset[a] + inst.tasks[a].duration_h
-        if j == DEPOT:  # return leg
-            lit = m.new_bool_var(name)
-            m.add(self.return_time[u] == self.start[a] + _ceil((end_a + hours) / q)
-                  ).only_enforce_if(lit)
-            return lit, 0
-        b = task_of[j]
-        if self.fixed_units[a] is not None and self.fixed_units[b] is not None:
-            if inst.tasks[b].window[0] - inst.tasks[a].window[1] - hours < -1e-7:
-                return None
-        least = _ceil((end_a + hours - self.offset[b]) / q)
-        if self.min_diff is not None and least > -self.min_diff[b, a]:
-            return None
-        lit = m.new_bool_var(name)
-        m.add(self.start[b] - self.start[a] >= least).only_enforce_if(lit)
-        wait = 0 if self.min_diff is None else max(0, int(self.min_diff[a, b]) - least)
-        return lit, wait
-
-    def _latest(self, t: int) -> float:
-        """The latest start of task t (CP units) the time network allows."""
-        origin = len(self.instance.tasks)
-        return self.horizon if self.min_diff is None else -self.min_diff[t, origin]
+            m.add(self.departure[u] == self.start[t] + timing.departure[j]).only_enforce_if(lit)
+        elif j == DEPOT:  # return leg
+            m.add(self.return_time[u] == self.start[task_of[i]] + least).only_enforce_if(lit)
+        else:
+            m.add(self.start[task_of[j]] - self.start[task_of[i]] >= least).only_enforce_if(lit)
 
     def _time_network(self) -> np.ndarray | None:
         """Least differences between task starts (CP units; the last index is time 0)
@@ -306,8 +331,7 @@ class MissionModel:
         inst, m = self.instance, self.model
         geo = inst.geometry
         for u in range(len(inst.uavs)):
-            options = [v for (uu, _), v in self.gcs.items() if uu == u]
-            m.add(sum(options) == self.fly[u])
+            m.add(sum(self.gcs[u, g] for g in self.uav_gcss[u]) == self.fly[u])
         for g, gcs in enumerate(inst.gcss):
             self._guard(m.add(sum(v for (_, gg), v in self.gcs.items() if gg == g)
                               <= gcs.max_uavs), f"GCS {gcs.id} controls at most {gcs.max_uavs}")
@@ -318,18 +342,11 @@ class MissionModel:
         for arc in self.arcs:
             arcs_by_leg.setdefault((arc.u, arc.i, arc.j), []).append(arc.literal)
         for (u, i, j), lits in arcs_by_leg.items():
-            a, b = self._leg_points(u, i, j)
-            for g in range(len(inst.gcss)):
-                if (u, g) in self.gcs and not geo.leg_covered[g, a, b]:
+            covered = self.leg_covered[u][:, i, j].tolist()
+            for g, ok in zip(self.uav_gcss[u], covered, strict=True):
+                if not ok:
                     for lit in lits:
                         m.add_bool_or([~lit, ~self.gcs[u, g]])
-
-    def _leg_points(self, u: int, i: int, j: int) -> tuple[int, int]:
-        """Geometry point indices of UAV u's leg from node i to node j."""
-        geo = self.instance.geometry
-        a = geo.base_point[u] if i == DEPOT else geo.exit_point[self.nodes[u][i - 1]]
-        b = geo.base_point[u] if j == DEPOT else geo.entry_point[self.nodes[u][j - 1]]
-        return int(a), int(b)
 
     # ------------------------------------------------------------ dependencies
     def _dependencies(self) -> None:
@@ -382,37 +399,44 @@ class MissionModel:
         self.unit = {"uavs": 1.0, "flight_time_h": q, "makespan_h": q,
                      "distance_nm": q / ks["distance_nm"], "fuel_kg": q / ks["fuel_kg"],
                      "cost": q / ks["cost"]}
+        arcs_of: list[list[Arc]] = [[] for _ in uavs]
+        for arc in self.arcs:
+            arcs_of[arc.u].append(arc)
         for u in range(len(uavs)):
             m.add(self.flight_time[u] == self.return_time[u] - self.departure[u])
             # redundant but strong for the LP: flight time = legs + tasks + loiter >= legs +
             # tasks + the loiter the time network forces (its rounding slack on purpose: a
             # bound exactly tight in CP units makes CP-SAT's propagation crawl)
-            busy = sum((_floor(a.hours / q) + a.wait_units) * a.literal
-                       for a in self.arcs if a.u == u)
-            busy += sum(_floor(tasks[t].duration_h / q) * self.x[t, u] for t in self.nodes[u])
-            m.add(self.flight_time[u] >= busy)
-        dist_u = [ _ceil(uav.loiter.speed_kt * ks["distance_nm"]) * self.flight_time[u]
-                   for u, uav in enumerate(uavs)]
-        fuel_u = [ _ceil(uav.loiter.fuel_rate_kg_h * ks["fuel_kg"]) * self.flight_time[u]
-                   for u, uav in enumerate(uavs)]
+            busy = [(_floor(a.hours / q) + a.wait_units, a.literal) for a in arcs_of[u]]
+            busy += [(_floor(tasks[t].duration_h / q), self.x[t, u]) for t in self.nodes[u]]
+            m.add(self.flight_time[u] >= _weighted(busy))
         du, fu = self.unit["distance_nm"], self.unit["fuel_kg"]
+        dist_terms = [[(_ceil(uav.loiter.speed_kt * ks["distance_nm"]), self.flight_time[u])]
+                      for u, uav in enumerate(uavs)]
+        fuel_terms = [[(_ceil(uav.loiter.fuel_rate_kg_h * ks["fuel_kg"]), self.flight_time[u])]
+                      for u, uav in enumerate(uavs)]
         for arc in self.arcs:
             uav = uavs[arc.u]
             prof = uav.profiles[arc.profile]
-            dist_u[arc.u] += _ceil((arc.length_nm - uav.loiter.speed_kt * arc.hours) / du) \
-                * arc.literal
-            fuel_u[arc.u] += _ceil(
-                arc.hours * (prof.fuel_rate_kg_h - uav.loiter.fuel_rate_kg_h) / fu) * arc.literal
+            dist_terms[arc.u].append(
+                (_ceil((arc.length_nm - uav.loiter.speed_kt * arc.hours) / du), arc.literal))
+            fuel_terms[arc.u].append((_ceil(
+                arc.hours * (prof.fuel_rate_kg_h - uav.loiter.fuel_rate_kg_h) / fu), arc.literal))
         for (t, u, s), lit in self.sensor.items():
             uav = uavs[u]
             extra = (inst.task_speed_kt(uav, s) - uav.loiter.speed_kt) * tasks[t].duration_h
-            dist_u[u] += _ceil(extra / du) * lit
+            dist_terms[u].append((_ceil(extra / du), lit))
+        dist_u = [_weighted(terms) for terms in dist_terms]
+        fuel_u = [_weighted(terms) for terms in fuel_terms]
         self.makespan = m.new_int_var(0, 2 * self.horizon, "makespan")
         for u in range(len(uavs)):
             m.add(self.makespan >= self.return_time[u])
+        flyers: list[list[int]] = [[] for _ in tasks]
+        for t, u in self.x:
+            flyers[t].append(u)
         for t, task in enumerate(tasks):  # a valid bound: some UAV ends t, then gets home
             homes = [reach(inst, u).hours[geo.exit_point[t], geo.base_point[u]]
-                     for (tt, u) in self.x if tt == t]
+                     for u in flyers[t]]
             if homes:
                 end = self.offset[t] + task.duration_h + min(homes)
                 m.add(self.makespan >= self.start[t] + _ceil(end / q))

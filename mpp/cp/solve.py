@@ -210,16 +210,16 @@ class Solver:
         for u, uav in enumerate(inst.uavs):
             if not solver.boolean_value(mm.fly[u]):
                 continue
-            gcs = next(inst.gcss[g].id for (uu, g), v in mm.gcs.items()
-                       if uu == u and solver.boolean_value(v))
+            gcs = next(inst.gcss[g].id for g in mm.uav_gcss[u]
+                       if solver.boolean_value(mm.gcs[u, g]))
             sequence, node = [], DEPOT
             while True:
                 node, profile = succ[u, node]
                 if node == DEPOT:
                     break
                 t = mm.nodes[u][node - 1]
-                sensor = next(s for (tt, uu, s), v in mm.sensor.items()
-                              if tt == t and uu == u and solver.boolean_value(v))
+                sensor = next(s for s in inst.capable_sensors(inst.tasks[t], uav)
+                              if solver.boolean_value(mm.sensor[t, u, s]))
                 assigned[t][uav.id] = Assignment(sensor, profile)
                 sequence.append(inst.tasks[t].id)
             uav_plans[uav.id] = UavPlan(gcs, tuple(sequence), profile)
