@@ -18,6 +18,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
+import numpy as np
+
 INF = 2**62
 """An unbounded coordinate of a local upper bound."""
 
@@ -108,6 +110,11 @@ def _excess(p: Sequence[float], c: Sequence[float]) -> float:
 
 
 def _minimal(corners: list[tuple[float, ...]]) -> list[tuple[float, ...]]:
-    """The corners no other corner lies weakly below (one copy of each)."""
+    """The corners no other corner lies weakly below (one copy of each, in order)."""
     unique = list(dict.fromkeys(corners))
-    return [c for c in unique if not any(d != c and weakly_below(d, c) for d in unique)]
+    if len(unique) < 2:
+        return unique
+    array = np.array(unique, dtype=float)
+    below = (array[:, None, :] <= array[None, :, :]).all(axis=2)  # [d, c]: d <= c
+    np.fill_diagonal(below, False)
+    return [c for c, covered in zip(unique, below.any(axis=0), strict=True) if not covered]
