@@ -58,7 +58,7 @@ def _longest_paths(size: int, edges: list[tuple[int, int, int]]) -> np.ndarray |
     return None if (np.diag(dist) > 0).any() else dist
 
 
-def _weighted(terms: list[tuple[int, cp_model.IntVar]]) -> cp_model.LinearExpr:
+def weighted(terms: list[tuple[int, cp_model.IntVar]]) -> cp_model.LinearExpr:
     """The linear expression sum(coefficient * variable) of ``terms``."""
     return cp_model.LinearExpr.weighted_sum([v for _, v in terms], [c for c, _ in terms])
 
@@ -409,7 +409,7 @@ class MissionModel:
             # bound exactly tight in CP units makes CP-SAT's propagation crawl)
             busy = [(_floor(a.hours / q) + a.wait_units, a.literal) for a in arcs_of[u]]
             busy += [(_floor(tasks[t].duration_h / q), self.x[t, u]) for t in self.nodes[u]]
-            m.add(self.flight_time[u] >= _weighted(busy))
+            m.add(self.flight_time[u] >= weighted(busy))
         du, fu = self.unit["distance_nm"], self.unit["fuel_kg"]
         dist_terms = [[(_ceil(uav.loiter.speed_kt * ks["distance_nm"]), self.flight_time[u])]
                       for u, uav in enumerate(uavs)]
@@ -426,8 +426,8 @@ class MissionModel:
             uav = uavs[u]
             extra = (inst.task_speed_kt(uav, s) - uav.loiter.speed_kt) * tasks[t].duration_h
             dist_terms[u].append((_ceil(extra / du), lit))
-        dist_u = [_weighted(terms) for terms in dist_terms]
-        fuel_u = [_weighted(terms) for terms in fuel_terms]
+        dist_u = [weighted(terms) for terms in dist_terms]
+        fuel_u = [weighted(terms) for terms in fuel_terms]
         self.makespan = m.new_int_var(0, 2 * self.horizon, "makespan")
         for u in range(len(uavs)):
             m.add(self.makespan >= self.return_time[u])

@@ -12,7 +12,7 @@ from enum import Enum
 
 from ortools.sat.python import cp_model
 
-from mpp.cp.model import DEPOT, MissionModel
+from mpp.cp.model import DEPOT, MissionModel, weighted
 from mpp.errors import MppError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.model import OBJECTIVES, Assignment, FrozenMap, Instance, Plan, TaskPlan, UavPlan
@@ -132,10 +132,10 @@ class Solver:
         for name, limit in (bounds or {}).items():
             model.add(mm.objective[name] <= limit)
         if hint is not None:
-            self._add_hint(model, hint)
+            decisions = self._add_hint(model, hint)
             if complete_hint:
                 budget = HINT_SHARE * time_limit if time_limit is not None else None
-                self._complete_hint(model, workers, budget)
+                self._complete_hint(model, decisions, workers, budget)
         if assumptions:
             model.add_assumptions(assumptions)
         solver = cp_model.CpSolver()
@@ -249,33 +249,35 @@ class Solver:
         return plan
 
     @staticmethod
-    def _complete_hint(model: cp_model.CpModel, workers: int | None,
-                       time_limit: float | None) -> None:
-        """Turn the hint on ``model``'s decisions into a hint on every variable: solve a
-        copy with the hinted Booleans fixed (only the timing is left to find) and hint its
-        solution. CP-SAT repairs a partial hint by search, which at 25 tasks and more
-        often finds nothing; a complete feasible hint is a first solution at once. The
-        hint stays partial if the copy has no solution within ``time_limit``."""
+    def _complete_hint(model: cp_model.CpModel, decisions: list[tuple[cp_model.IntVar, bool]],
+                       workers: int | None, time_limit: float | None) -> None:
+        """Turn the hint on ``model``'s ``decisions`` (Booleans) into a hint on every
+        variable: solve a copy with the decisions fixed (only the timing is left to find)
+        and hint its solution. CP-SAT repairs a partial hint by search, which at 25 tasks
+        and more often finds nothing; a complete feasible hint is a first solution at once.
+        The hint stays partial if the copy has no solution within ``time_limit``."""
         fixed = model.clone()
-        hint = fixed.proto.solution_hint
-        for index, value in zip(hint.vars, hint.values, strict=True):
-            domain = fixed.proto.variables[index].domain
-            if list(domain) == [0, 1]:
-                fixed.add(fixed.get_bool_var_from_proto_index(index) == value)
+        # one constraint fixes them all: its left side reaches its most only when every
+        # decision has its hinted value (one constraint a decision took seconds to build)
+        fixed.add(weighted([(1 if value else -1, lit) for lit, value in decisions])
+                  == sum(value for _, value in decisions))
         solver = cp_model.CpSolver()
         configure(solver, workers, time_limit)
         if solver.solve(fixed) not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             return
         _hint_solution(model, solver)
 
-    def _add_hint(self, model: cp_model.CpModel, plan: Plan) -> None:
-        """Hint the decisions of ``plan`` (assignments, legs, profiles, GCSs)."""
+    def _add_hint(self, model: cp_model.CpModel, plan: Plan
+                  ) -> list[tuple[cp_model.IntVar, bool]]:
+        """Hint the decisions of ``plan`` (assignments, legs, profiles, GCSs) and its
+        start times; returns the hinted decisions."""
         mm, inst = self.mission, self.instance
-        on: set[int] = set()
+        decisions: list[tuple[cp_model.IntVar, bool]] = []
+        on: set[tuple[int, int, int, str]] = set()
         for u, uav in enumerate(inst.uavs):
             up = plan.uavs.get(uav.id)
             flying = up is not None and bool(up.sequence)
-            model.add_hint(mm.fly[u], flying)
+            decisions.append((mm.fly[u], flying))
             node_of = {t: k + 1 for k, t in enumerate(mm.nodes[u])}
             if flying:
                 nodes = [node_of.get(inst.task_index[tid]) for tid in up.sequence]
@@ -284,19 +286,21 @@ class Solver:
                 profiles = [plan.tasks[tid].uavs[uav.id].profile for tid in up.sequence]
                 legs = zip([DEPOT, *nodes], [*nodes, DEPOT], [*profiles, up.return_profile],
                            strict=True)
-                on |= {(u, i, j, p) for i, j, p in legs}  # type: ignore[arg-type]
-            for (uu, g), v in mm.gcs.items():
-                if uu == u:
-                    model.add_hint(v, flying and inst.gcss[g].id == up.gcs)
-        for (t, u), v in mm.x.items():
-            model.add_hint(v, inst.uavs[u].id in plan.tasks.get(
-                inst.tasks[t].id, TaskPlan(0, FrozenMap())).uavs)
-        for arc in mm.arcs:
-            model.add_hint(arc.literal, (arc.u, arc.i, arc.j, arc.profile) in on)
-        for t, task in enumerate(inst.tasks):
-            if not task.fixed and task.id in plan.tasks:
-                model.add_hint(mm.start[t], math.ceil(plan.tasks[task.id].start_h
-                                                      / mm.time_unit_h - 1e-9))
+                on |= {(u, i, j, p) for i, j, p in legs}  # type: ignore[misc]
+            decisions += [(mm.gcs[u, g], flying and inst.gcss[g].id == up.gcs)
+                          for g in mm.uav_gcss[u]]
+        performs = {(inst.task_index[tid], inst.uav_index[uid])
+                    for tid, tp in plan.tasks.items() for uid in tp.uavs}
+        decisions += [(v, key in performs) for key, v in mm.x.items()]
+        decisions += [(arc.literal, (arc.u, arc.i, arc.j, arc.profile) in on)
+                      for arc in mm.arcs]
+        starts = [(mm.start[t], math.ceil(plan.tasks[task.id].start_h / mm.time_unit_h - 1e-9))
+                  for t, task in enumerate(inst.tasks)
+                  if not task.fixed and task.id in plan.tasks]
+        hint = model.proto.solution_hint  # in bulk: one add_hint a variable took seconds
+        hint.vars.extend([v.index for v, _ in decisions] + [v.index for v, _ in starts])
+        hint.values.extend([int(value) for _, value in decisions] + [k for _, k in starts])
+        return decisions
 
 
 def _hint_solution(model: cp_model.CpModel, solver: cp_model.CpSolver) -> None:
