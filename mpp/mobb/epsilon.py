@@ -87,6 +87,10 @@ class _Search:
     unrefined: set[tuple[int, ...]] = field(default_factory=set)
     """Points whose later stages were cut short: possibly dominated, they are dropped
     when a later point is no worse (f1 up to the tie)."""
+    overrun: float = 0.0
+    """The most seconds a sub-solve has run past its time limit: loading the model into
+    CP-SAT and its presolve are not cut by the limit (about 5 s at 100 tasks), so no
+    sub-solve starts with less time left than this."""
 
     def __post_init__(self) -> None:
         self.solver = Solver(self.instance)
@@ -99,7 +103,7 @@ class _Search:
     def out_of_budget(self) -> bool:
         if self.max_subsolves is not None and self.subsolves >= self.max_subsolves:
             return True
-        return self.deadline is not None and time.monotonic() >= self.deadline
+        return self.deadline is not None and time.monotonic() + self.overrun >= self.deadline
 
     def solve(self, order: tuple[str, ...], bounds: dict[str, int]) -> Result:
         """One lexicographic sub-solve of ``order`` (then the first again) under CP
@@ -113,15 +117,21 @@ class _Search:
                                    workers=self.workers, hint=hint, complete_hint=meets,
                                    tie=LEXICOGRAPHIC_TIE, stage_effort=self.stage_effort)
         self.subsolves += 1
+        if time_limit is not None:
+            self.overrun = max(self.overrun, result.seconds - time_limit)
         if result.plan is not None:
             key = self.key(result)
+            cut = 1 <= result.proven_stages < len(stages)
+            if cut and any(k != key and _dominates(k, key) for k in self.found):
+                self.stage_effort *= 2  # a cut stage left a plan the front already beats
+                return result
             beaten = {k for k in self.unrefined if k != key and _dominates(key, k)}
             if beaten:  # a stage was cut that should have gone on
                 self.stage_effort *= 2
                 self.unrefined -= beaten
                 for k in beaten:
                     self.found.pop(k, None)
-            if 1 <= result.proven_stages < len(stages):
+            if cut:
                 self.unrefined.add(key)
             if key not in self.found:
                 self.found[key] = result
