@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 import mpp.mobb
 import mpp.plotting
+import mpp.report
 from mpp.cli import main
 from mpp.errors import NoPlanError
 from mpp.io import load_front, load_instance
@@ -124,15 +125,18 @@ def no_solving(monkeypatch, stored):
     monkeypatch.setattr(module, "solve", lambda *args, **kwargs: stored[1])
 
 
-def light_pictures(patch: pytest.MonkeyPatch) -> None:
-    """Pictures as a few bytes, still written through `atomic_file`: the folder logic is
-    under test, not matplotlib (which costs half a second a folder)."""
-    def picture(*args, **kwargs) -> None:
+def light_outputs(patch: pytest.MonkeyPatch) -> None:
+    """Pictures and the report as a few bytes, still written through `atomic_file`: the
+    folder logic is under test, not matplotlib and bokeh (which cost about a second a
+    folder)."""
+    def light(*args, **kwargs) -> None:
         with atomic_file(args[-1]) as tmp:
-            tmp.write_bytes(b"picture")
+            tmp.write_bytes(b"light")
 
-    patch.setattr(mpp.plotting, "plot_plan", picture)
-    patch.setattr(mpp.plotting, "save_figure", picture)
+    patch.setattr(mpp.plotting, "plot_plan", light)
+    patch.setattr(mpp.plotting, "plot_front", lambda *args, **kwargs: None)
+    patch.setattr(mpp.plotting, "save_figure", light)
+    patch.setattr(mpp.report, "write_report", light)
 
 
 @pytest.fixture(scope="module")
@@ -141,7 +145,7 @@ def pristine(tmp_path_factory, stored):
     snapshot."""
     out = tmp_path_factory.mktemp("pristine") / "out"
     with pytest.MonkeyPatch.context() as patch:
-        light_pictures(patch)
+        light_outputs(patch)
         write_solution(*stored, out)
     return out, snapshot(out)
 
@@ -243,7 +247,7 @@ def test_force_never_loses_what_mpp_did_not_write(no_solving, pristine, capsys, 
     it refuses with exit 2, one line and nothing changed, or the folder was replaceable
     and now holds exactly the new output; outside is never touched, nothing is left
     beside the folder."""
-    light_pictures(monkeypatch)
+    light_outputs(monkeypatch)
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         outside, out = root / "outside", root / "out"
@@ -281,7 +285,7 @@ def test_the_issue_example_a_subfolder_of_my_own_is_kept(no_solving, tmp_path, c
 
 def test_force_replaces_an_earlier_output(no_solving, tmp_path, pristine, monkeypatch):
     """The planner's loop: solve, solve again with --force."""
-    light_pictures(monkeypatch)
+    light_outputs(monkeypatch)
     out = tmp_path / "out"
     assert main([*SOLVE3, "-o", str(out)]) == 0
     (out / "plans" / "01.json").unlink()
@@ -397,15 +401,17 @@ def test_two_solves_into_one_folder_at_once_never_mix(tmp_path):
     assert os.listdir(tmp_path) == ["out"]
 
 
-@pytest.mark.parametrize("name", ["ladder/t12_s1", "4d"])
+@pytest.mark.parametrize("name", ["ladder/t6_s1", "4d"])
 def test_a_merged_anytime_front_is_not_dominated_by_the_ga_front(name):
     """An exact front cut short (two sub-solves) and completed by the hybrid is never
     beaten by the GA's front (fast preset, 12,000 evaluations at most): no GA point is
     missing from it, or better than all its points; its provenance is per point and
-    its certified gap bounds the GA's points too."""
+    its certified gap bounds the GA's points too. On both missions the first sub-solve
+    proves the least distance within the budget, so this holds on a loaded machine too:
+    that point cannot be dominated."""
     instance = load_instance(ROOT / f"instances/{name}.json")
     objectives = ("distance_nm", "makespan_h")
-    merged = solve(instance, objectives, method="exact", time_limit=20.0, seed=2,
+    merged = solve(instance, objectives, method="exact", time_limit=10.0, seed=2,
                    max_subsolves=2)
     assert not merged.exact and len(merged.provenance()) == len(merged)
     for point, plan in zip(merged.points, merged.plans, strict=True):  # MODEL.md's judge

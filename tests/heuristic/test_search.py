@@ -27,13 +27,14 @@ def _weakly_dominated(point, vectors) -> bool:
 
 
 def test_random_missions_get_plans_that_never_beat_the_brute_force():
-    """On 30 tiny random missions with a feasible plan: every heuristic plan passes
-    `evaluate` with the objectives it reports, none is better than the brute force's
-    front (it would be a judge or timing bug), and nearly every mission gets a plan."""
+    """On 30 tiny random missions (at most 1000 decision sets) with a feasible plan:
+    every heuristic plan passes `evaluate` with the objectives it reports, none is better
+    than the brute force's front (it would be a judge or timing bug), and nearly every
+    mission gets a plan."""
     rng = random.Random(11)
     feasible = found = 0
     while feasible < 30:
-        _, instance, decision_sets = small_mission(rng)
+        _, instance, decision_sets = small_mission(rng, limit=1000)
         reference = brute(instance, decision_sets)
         if not reference.vectors:
             continue

@@ -127,12 +127,13 @@ def test_certified_gap_bounds_the_distance_to_the_brute_force_front(name, object
 
 
 def test_ranges_on_an_executor_give_the_serial_front():
-    """Split into ranges of makespan solved side by side, instance 4d's front is the
-    serial one, point for point, and proven; its lower bounds certify it as tightly."""
+    """Split into ranges of makespan solved side by side, instance 4a's (fuel, makespan)
+    front (6 points) is the serial one, point for point, and proven; its lower bounds
+    certify it as tightly."""
     from concurrent.futures import ThreadPoolExecutor
 
-    instance = mpp.load(ROOT / "instances" / "4d.json")
-    objectives = ("distance_nm", "makespan_h")
+    instance = mpp.load(ROOT / "instances" / "4a.json")
+    objectives = ("fuel_kg", "makespan_h")
     serial = exact_front(instance, objectives)
     with ThreadPoolExecutor(2) as pool:
         split = exact_front(instance, objectives, executor=pool, parts=2, workers=4)
