@@ -100,6 +100,20 @@ class _Reporter(cp_model.CpSolverSolutionCallback):
                           self.value(self._expression) * self._unit)
 
 
+class _Solution:
+    """A CP-SAT solution kept after its solver moved on to the next stage: the values
+    `Solver._decode` reads, by variable index."""
+
+    def __init__(self, solver: cp_model.CpSolver) -> None:
+        self._values = list(solver.response_proto.solution)
+
+    def value(self, var: cp_model.IntVar) -> int:
+        return self._values[var.index]
+
+    def boolean_value(self, literal: cp_model.IntVar) -> bool:
+        return bool(self._values[literal.index])
+
+
 class Solver:
     """Solves one `MissionModel` repeatedly, each time on a clone with extra bounds."""
 
@@ -141,6 +155,7 @@ class Solver:
         solver = cp_model.CpSolver()
         configure(solver, workers)
         status, bound_units, values, proven = cp_model.UNKNOWN, None, None, 0
+        kept: tuple[_Solution, int] | None = None  # the last stage's solution, decoded once
         stage_cap = math.inf
         for k, name in enumerate(objective):
             limit = stage_cap
@@ -159,15 +174,17 @@ class Solver:
             if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 break
             values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
-            solution = self._decode(solver, objective[: k + 1], tuple(bounds or ()))
+            kept = _Solution(solver), k + 1
             if status != cp_model.OPTIMAL:
                 break
             proven += 1
             slack = int(tie * abs(values[name])) if k == 0 else 0
             model.add(mm.objective[name] <= values[name] + slack)
             _hint_solution(model, solver)  # every variable: the next stage's first solution
-        return replace(self._result(objective, status, values, bound_units,
-                                    solution if values else None, time.perf_counter() - began),
+        solution = None if kept is None else self._decode(kept[0], objective[: kept[1]],
+                                                          tuple(bounds or ()))
+        return replace(self._result(objective, status, values, bound_units, solution,
+                                    time.perf_counter() - began),
                        proven_stages=proven)
 
     def _result(self, objective, status, values, bound_units, plan, seconds) -> Result:
@@ -193,7 +210,7 @@ class Solver:
                       FrozenMap(values), seconds)
 
     # ------------------------------------------------------------------ decode
-    def _decode(self, solver: cp_model.CpSolver, objectives: Sequence[str] = (),
+    def _decode(self, solver: cp_model.CpSolver | _Solution, objectives: Sequence[str] = (),
                 bounded: Sequence[str] = ()) -> Plan:
         """The plan of a CP solution, re-timed exactly within its CP return and flight
         times: the times best for ``objectives`` (an LP), else the earliest ones."""
