@@ -168,3 +168,36 @@ def test_later_stages_cut_short_still_give_the_brute_force_front(monkeypatch):
             assert point == tuple(evaluate(instance, plan).objectives[n] for n in objectives)
         extra += cut.stats["subsolves"] - full.stats["subsolves"]
     assert extra > 0, "the cut stages left dominated plans to find again"
+
+
+def test_a_cut_plan_is_dropped_whichever_of_two_comes_first(monkeypatch):
+    """Keys (f1, f2) from sub-solves whose later stages were cut: a cut plan that a found
+    point is no worse than (f1 up to the tie) is never kept, and a found cut plan that a
+    new point is no worse than is dropped; either way the stage cap doubles. The case
+    the cut-stage test above met only under load: a proven f1 just below a found
+    point's, and a cut stage that left it worse in f2."""
+    from mpp.cp.solve import Result, Status
+    from mpp.mobb.epsilon import _Search
+
+    instance = load(CASES[0][0])
+    search = _Search(instance, CASES[0][1], deadline=None)
+    answers = iter([((1000, 50), 3), ((999, 60), 1), ((1000, 40), 3), ((1001, 45), 1),
+                    ((1000, 44), 3)])
+
+    def scripted(*args, **kwargs) -> Result:
+        (f1, f2), proven = next(answers)
+        return Result(Status.FEASIBLE, CASES[0][1], object(), None, f1, f1,
+                      {"distance_nm": f1, "makespan_h": f2}, 0.0, proven_stages=proven)
+
+    monkeypatch.setattr(search.solver, "solve", scripted)
+    monkeypatch.setattr(search, "_hint", lambda *args: (None, False))
+    effort = search.stage_effort
+    search.solve(CASES[0][1], {})  # (1000, 50), every stage proven
+    search.solve(CASES[0][1], {})  # (999, 60) cut: (1000, 50) is no worse, so not kept
+    assert list(search.found) == [(1000, 50)] and search.stage_effort == 2 * effort
+    search.solve(CASES[0][1], {})  # (1000, 40): proven
+    search.solve(CASES[0][1], {})  # (1001, 45) cut: (1000, 40) is no worse
+    assert list(search.found) == [(1000, 50), (1000, 40)] and search.stage_effort == 4 * effort
+    search.unrefined.add((1000, 50))  # as if it had come from a cut stage
+    search.solve(CASES[0][1], {})  # (1000, 44) beats the cut (1000, 50): dropped
+    assert list(search.found) == [(1000, 40), (1000, 44)] and search.stage_effort == 8 * effort
