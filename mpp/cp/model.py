@@ -192,7 +192,8 @@ class MissionModel:
         self.legs: dict[tuple[int, int, int], cp_model.IntVar] = {}
         """``legs[u, i, j]``: UAV u flies from node i to node j (any profile)."""
         self.leg_covered: dict[int, np.ndarray] = {}
-        """``leg_covered[u][g, i, j]``: GCS g covers UAV u's leg from node i to node j."""
+        """``leg_covered[u][k, i, j]``: GCS ``uav_gcss[u][k]`` covers UAV u's leg from node
+        i to node j."""
         self.departure = [m.new_int_var(0, H, f"dep_{u.id}") for u in uavs]
         self.return_time = [m.new_int_var(0, 2 * H, f"ret_{u.id}") for u in uavs]
         self.flight_time = [m.new_int_var(0, 2 * H, f"ft_{u.id}") for u in uavs]
