@@ -130,7 +130,7 @@ class Completer:
         arcs = self._arcs.get(u)
         if arcs is None:
             arcs = self._arcs[u] = {(a.i, a.j, a.profile): a.literal
-                                    for a in self.solver.mission.arcs if a.u == u}
+                                    for a in self.solver.mission.arcs_of[u]}
         return arcs
 
     def _literals(self, plan: Plan, fix: set[str]) -> list[cp_model.IntVar] | None:

@@ -199,6 +199,10 @@ class MissionModel:
         self.flight_time = [m.new_int_var(0, 2 * H, f"ft_{u.id}") for u in uavs]
         for u in range(len(uavs)):
             self._sequencing(u)
+        self.arcs_of: list[list[Arc]] = [[] for _ in uavs]
+        """``arcs_of[u]``: UAV u's arcs, in `arcs` order."""
+        for arc in self.arcs:
+            self.arcs_of[arc.u].append(arc)
 
         # ------------------------------------------------------------- constraints
         for t, task in enumerate(tasks):
@@ -400,15 +404,12 @@ class MissionModel:
         self.unit = {"uavs": 1.0, "flight_time_h": q, "makespan_h": q,
                      "distance_nm": q / ks["distance_nm"], "fuel_kg": q / ks["fuel_kg"],
                      "cost": q / ks["cost"]}
-        arcs_of: list[list[Arc]] = [[] for _ in uavs]
-        for arc in self.arcs:
-            arcs_of[arc.u].append(arc)
         for u in range(len(uavs)):
             m.add(self.flight_time[u] == self.return_time[u] - self.departure[u])
             # redundant but strong for the LP: flight time = legs + tasks + loiter >= legs +
             # tasks + the loiter the time network forces (its rounding slack on purpose: a
             # bound exactly tight in CP units makes CP-SAT's propagation crawl)
-            busy = [(_floor(a.hours / q) + a.wait_units, a.literal) for a in arcs_of[u]]
+            busy = [(_floor(a.hours / q) + a.wait_units, a.literal) for a in self.arcs_of[u]]
             busy += [(_floor(tasks[t].duration_h / q), self.x[t, u]) for t in self.nodes[u]]
             m.add(self.flight_time[u] >= weighted(busy))
         du, fu = self.unit["distance_nm"], self.unit["fuel_kg"]
