@@ -130,12 +130,14 @@ class Solver:
         """Minimise ``objective`` lexicographically under CP-unit ``bounds``; the later
         stages keep the first objective within ``tie`` (relative) of its optimum, so that
         rounding noise in it cannot cost the next one (repeat the first objective at the
-        end to take its best value among those). With ``stage_effort``, each later stage
-        may spend at most that multiple of the first stage's seconds (at least
-        `MIN_STAGE_SECONDS`; CP-SAT's deterministic limit is not held to in its presolve
-        and LP workers, so the cap is on the clock); a stage cut short ends the solve with
-        its plan (``proven_stages`` counts the stages proven). ``on_solution`` hears of
-        each solution of the first stage."""
+        end to take its best value among those: that repeat is solved with the stage
+        before it, as its tie-break, one CP-SAT call for the two). With
+        ``stage_effort``, each later stage may spend at most that multiple of the first
+        stage's seconds (at least `MIN_STAGE_SECONDS`; CP-SAT's deterministic limit is not
+        held to in its presolve and LP workers, so the cap is on the clock); a stage cut
+        short ends the solve with its plan (``proven_stages`` counts the stages proven, a
+        folded repeat among them). ``on_solution`` hears of each solution of the first
+        stage."""
         began = time.perf_counter()
         objective = tuple(objective)
         for name in objective + tuple(bounds or ()):
@@ -157,15 +159,21 @@ class Solver:
         status, bound_units, values, proven = cp_model.UNKNOWN, None, None, 0
         kept: tuple[_Solution, int] | None = None  # the last stage's solution, decoded once
         stage_cap = math.inf
-        for k, name in enumerate(objective):
+        first, slack, k = objective[0], 0, 0
+        while k < len(objective):
+            name = objective[k]
+            expression = mm.objective[name]
+            folded = 0 < k == len(objective) - 2 and objective[-1] == first
+            if folded:  # f1 lies in [v1, v1 + slack]: (slack + 1) f_k + f1 orders (f_k, f1)
+                expression = (slack + 1) * expression + mm.objective[first]
             limit = stage_cap
             if time_limit is not None:
                 limit = min(limit, time_limit - (time.perf_counter() - began))
             if limit < math.inf:
                 solver.parameters.max_time_in_seconds = max(0.01, limit)
-            model.minimize(mm.objective[name])
+            model.minimize(expression)
             reporter = None if on_solution is None or k > 0 else _Reporter(
-                mm.objective[name], mm.unit[name], began, on_solution)
+                expression, mm.unit[name], began, on_solution)
             status = solver.solve(model, reporter)
             if k == 0 and status != cp_model.INFEASIBLE:
                 bound_units = solver.best_objective_bound  # valid with or without a plan
@@ -174,12 +182,14 @@ class Solver:
             if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 break
             values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
-            kept = _Solution(solver), k + 1
+            k += 2 if folded else 1
+            kept = _Solution(solver), k
             if status != cp_model.OPTIMAL:
                 break
-            proven += 1
-            slack = int(tie * abs(values[name])) if k == 0 else 0
-            model.add(mm.objective[name] <= values[name] + slack)
+            proven = k
+            if k == 1:
+                slack = int(tie * abs(values[first]))
+            model.add(expression <= int(solver.value(expression)) + (slack if k == 1 else 0))
             _hint_solution(model, solver)  # every variable: the next stage's first solution
         solution = None if kept is None else self._decode(kept[0], objective[: kept[1]],
                                                           tuple(bounds or ()))

@@ -116,3 +116,22 @@ def test_on_solution_reports_each_improvement_of_the_first_objective():
     assert all(a >= b for a, b in zip(values, values[1:], strict=False))
     assert values[-1] == pytest.approx(result.cp_values["distance_nm"]
                                        * Solver(instance("4e")).mission.unit["distance_nm"])
+
+
+@pytest.mark.parametrize("name", ["3", "4a", "4c", "4e"])
+def test_the_repeated_first_objective_is_the_same_as_its_own_stage(name):
+    """(f1, f2, f1) with a tie solves its last two stages as one call, minimising
+    (slack + 1) f2 + f1; the answer must be the lexicographic one found by separate
+    solves: f1's optimum v1, then f2 and then f1 under f1 <= v1 + slack. The wide tie
+    (5 %) lets plans trade f1 for f2 inside it, so a wrong weight changes the answer."""
+    inst = instance(name)
+    solver = Solver(inst)
+    for f1, f2 in (("distance_nm", "makespan_h"), ("fuel_kg", "makespan_h"),
+                   ("makespan_h", "flight_time_h")):
+        folded = solver.solve([f1, f2, f1], tie=0.05, time_limit=60)
+        v1 = solver.solve([f1], time_limit=60).cp_values[f1]
+        staged = solver.solve([f2, f1], {f1: v1 + int(0.05 * v1)}, time_limit=60)
+        assert folded.status == staged.status == Status.OPTIMAL
+        assert folded.proven_stages == 3
+        assert (folded.cp_values[f2], folded.cp_values[f1]) == (
+            staged.cp_values[f2], staged.cp_values[f1]), (f1, f2)
