@@ -23,6 +23,7 @@ returned: the certificate of a front cut short by the time limit.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
@@ -30,6 +31,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.floors import floors
 from mpp.cp.precheck import precheck
+from mpp.cp.relaxation import routing_bounds
 from mpp.cp.solve import Result, Solver, Status
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
@@ -239,6 +241,15 @@ class _Search:
             limit = _below(result.cp_values[self.objectives[1]])
         self.proven = False
 
+    def relax(self, deadline: float | None) -> None:
+        """Raise the ideal point of summed objectives to the routing relaxation's bounds
+        (`mpp.cp.relaxation`), computed until ``deadline``: for a front cut short, where
+        no sub-solve proved the ideal."""
+        left = math.inf if deadline is None else max(0.0, deadline - time.monotonic())
+        bounds = routing_bounds(self.solver.mission, self.objectives, left)
+        for i, name in enumerate(self.objectives):
+            self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
+
     def lower_bound_set(self) -> LowerBoundSet:
         lower = LowerBoundSet(self.ideal)
         for bounds, first in self.statements:
@@ -271,6 +282,10 @@ def _below(value: int) -> int:
 EXTREME_SHARE = 0.1
 """Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""
 
+RELAXATION_SHARE = 0.1
+"""Share of a bounded run's time kept for the routing relaxation after an unfinished
+enumeration (`_Search.relax`)."""
+
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,
@@ -299,21 +314,26 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     precheck(instance)
     began = time.monotonic()
     deadline = None if time_limit is None else began + time_limit
-    search = _Search(instance, objectives, deadline, workers, on_point, max_subsolves, hints)
+    # the enumeration's deadline keeps the relaxation's share of the time
+    solves_until = None if deadline is None else deadline - RELAXATION_SHARE * time_limit
+    search = _Search(instance, objectives, solves_until, workers, on_point, max_subsolves,
+                     hints)
     interrupted = False
     try:
         if executor is not None and len(objectives) == 2 and parts > 1:
             _parallel(search, executor, parts)
         else:
             reserve = len(objectives) - 1  # solves and seconds kept for the extremes
-            if deadline is not None:
-                search.deadline = deadline - reserve * EXTREME_SHARE * time_limit
+            if solves_until is not None:
+                search.deadline = solves_until - reserve * EXTREME_SHARE * time_limit
             if max_subsolves is not None:
                 search.max_subsolves = max(0, max_subsolves - reserve)
             search.run()
-            search.deadline, search.max_subsolves = deadline, max_subsolves
+            search.deadline, search.max_subsolves = solves_until, max_subsolves
             if not search.proven:
                 search.extremes()
+        if not search.proven:
+            search.relax(deadline)
     except KeyboardInterrupt:
         interrupted = True
         search.proven = False
