@@ -10,8 +10,9 @@ LP relaxes the tours to flows: per UAV, flow in = flow out = ``x[t, u]`` at each
 node and ``fly[u]`` at the base; each task is flown by ``uavs_required`` UAVs; the
 vehicle dependencies hold; each UAV's autonomy, range and fuel bound its flow. Subtour
 cuts (a set of task nodes without the base is entered at least ``x[t, u]`` times for
-each t in it) are added round by round from the minimum cuts of each UAV's flow, the
-classic separation of the travelling salesman LP (Dantzig, Fulkerson and Johnson 1954).
+each t in it) are added round by round from the minimum cuts of each UAV's flow
+(OR-Tools' max flow), the classic separation of the travelling salesman LP (Dantzig,
+Fulkerson and Johnson 1954).
 
 Every round's LP optimum is a valid bound, so a round cut short by the time limit still
 gives one. At 25 tasks the LP bound on distance is above what CP-SAT's own bound reaches
@@ -25,7 +26,8 @@ import time
 from collections import defaultdict
 from collections.abc import Sequence
 
-import networkx as nx
+import numpy as np
+from ortools.graph.python import max_flow
 from ortools.linear_solver import pywraplp
 
 from mpp.cp.floors import SUMMED, leg_values, task_values
@@ -36,6 +38,9 @@ BOUND_DERATE = 1e-6
 
 MAX_ROUNDS = 100
 """Rounds of subtour cuts at most (each round solves the LP once)."""
+
+FLOW_SCALE = 10**6
+"""The separation's max-flow capacities are the LP's flows in these integer units."""
 
 
 class RoutingLP:
@@ -133,18 +138,21 @@ class RoutingLP:
         visits = {key: var.solution_value() for key, var in self.x.items()}
         cuts: list[tuple[int, int, set[int]]] = []
         for u, keys in self.arcs_of.items():
-            graph = nx.DiGraph()
-            graph.add_node(DEPOT)
-            for key in keys:
-                if flows[key] > 1e-6:
-                    graph.add_edge(key[1], key[2], capacity=flows[key])
+            used = [key for key in keys if flows[key] > 1e-6]
+            graph = max_flow.SimpleMaxFlow()  # integer capacities: flows in millionths
+            graph.add_arcs_with_capacity(
+                np.array([key[1] for key in used], dtype=np.int64),
+                np.array([key[2] for key in used], dtype=np.int64),
+                np.array([round(FLOW_SCALE * flows[key]) for key in used], dtype=np.int64))
+            entered = {key[2] for key in used}
             for k, t in enumerate(self.mission.nodes[u]):
                 need = visits.get((t, u), 0.0)
-                if need < 1e-4 or k + 1 not in graph:
+                if need < 1e-4 or k + 1 not in entered:
                     continue
-                value, (_, far) = nx.minimum_cut(graph, DEPOT, k + 1)
-                if value < need - 1e-4:
-                    cuts.append((u, t, set(far)))
+                if graph.solve(DEPOT, k + 1) != graph.OPTIMAL:
+                    continue
+                if graph.optimal_flow() / FLOW_SCALE < need - 1e-4:
+                    cuts.append((u, t, set(graph.get_sink_side_min_cut())))
         for u, t, far in cuts:
             entering = [self.y[key] for key in self.arcs_of[u]
                         if key[2] in far and key[1] not in far]
