@@ -299,7 +299,9 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     range of f2 has its own) the points found so far come back with ``exact=False``.
     A sweep cut short is followed by one solve per objective i >= 2 alone, for the far
     ends of the front and the ideal point (`EXTREME_SHARE` of the time and one
-    sub-solve of the budget are kept for each).
+    sub-solve of the budget are kept for each), then by the routing relaxation for the
+    ideal point of the summed objectives (`RELAXATION_SHARE` of the time; without a time
+    limit, up to its round limit).
     ``stats`` holds the lower bound set (``lower_bounds``) and the certified ``gap``.
     ``hints`` (plans, e.g. the heuristic's front) hint the sub-solves. With an
     ``executor``, a 2-objective front is split into ``parts`` ranges of f2 solved
