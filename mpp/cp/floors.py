@@ -17,7 +17,9 @@ from __future__ import annotations
 
 from collections import defaultdict
 
-from mpp.cp.model import DEPOT, Arc, MissionModel
+import numpy as np
+
+from mpp.cp.model import DEPOT, MissionModel
 from mpp.cp.precheck import reach
 from mpp.model import OBJECTIVES
 
@@ -25,20 +27,27 @@ SUMMED = ("flight_time_h", "distance_nm", "fuel_kg", "cost")
 """The objectives that are sums over the UAVs' legs and tasks."""
 
 
-def leg_values(mission: MissionModel, arc: Arc) -> dict[str, float]:
-    """The least each summed objective counts for ``arc``: its leg, and the loiter the
-    time network forces before the next task (``wait_units``, less its CP rounding: at
-    most a unit for each difference constraint and start offset on the way)."""
-    inst = mission.instance
-    uav = inst.uavs[arc.u]
-    wait_h = max(0, arc.wait_units - len(inst.tasks) - 4) * mission.time_unit_h
-    hours = arc.hours + wait_h
+def leg_values(mission: MissionModel) -> dict[str, np.ndarray]:
+    """For each arc of ``mission.arcs`` (in order), the least each summed objective counts
+    for it: its leg, and the loiter the time network forces before the next task
+    (``wait_units``, less its CP rounding: at most a unit for each difference constraint
+    and start offset on the way)."""
+    inst, arcs = mission.instance, mission.arcs
+    uav = np.array([a.u for a in arcs], dtype=np.int64)
+    hours = np.array([a.hours for a in arcs], dtype=float)
+    length = np.array([a.length_nm for a in arcs], dtype=float)
+    wait_units = np.array([a.wait_units for a in arcs], dtype=float)
+    wait_h = np.maximum(0.0, wait_units - len(inst.tasks) - 4) * mission.time_unit_h
+    burn = np.array([inst.uavs[a.u].profiles[a.profile].fuel_rate_kg_h for a in arcs],
+                    dtype=float)
+    loiter_speed = np.array([u.loiter.speed_kt for u in inst.uavs])[uav]
+    loiter_burn = np.array([u.loiter.fuel_rate_kg_h for u in inst.uavs])[uav]
+    cost_rate = np.array([u.cost_per_h for u in inst.uavs])[uav]
     return {
-        "flight_time_h": hours,
-        "distance_nm": arc.length_nm + uav.loiter.speed_kt * wait_h,
-        "fuel_kg": arc.hours * uav.profiles[arc.profile].fuel_rate_kg_h
-        + wait_h * uav.loiter.fuel_rate_kg_h,
-        "cost": uav.cost_per_h * hours,
+        "flight_time_h": hours + wait_h,
+        "distance_nm": length + loiter_speed * wait_h,
+        "fuel_kg": hours * burn + wait_h * loiter_burn,
+        "cost": cost_rate * (hours + wait_h),
     }
 
 
@@ -60,23 +69,24 @@ def floors(mission: MissionModel) -> dict[str, float]:
     """A lower bound on every objective (real units) over all plans of ``mission``."""
     inst = mission.instance
     geo = inst.geometry
-    way_in: dict[tuple[int, int], dict[str, float]] = defaultdict(
-        lambda: dict.fromkeys(SUMMED, float("inf")))
-    for arc in mission.arcs:
-        if arc.j == DEPOT:
-            continue
-        t = mission.nodes[arc.u][arc.j - 1]
-        leg, task = leg_values(mission, arc), task_values(mission, t, arc.u)
-        best = way_in[t, arc.u]
-        for name in SUMMED:
-            best[name] = min(best[name], leg[name] + task[name])
-    by_task: dict[int, list[dict[str, float]]] = defaultdict(list)
-    for (t, _), best in way_in.items():
-        by_task[t].append(best)
+    pairs = list(mission.x)  # (task, UAV)
+    row = {pair: k for k, pair in enumerate(pairs)}
+    entering = [k for k, arc in enumerate(mission.arcs) if arc.j != DEPOT]
+    of_pair = np.array([row[mission.nodes[arc.u][arc.j - 1], arc.u]
+                        for arc in (mission.arcs[k] for k in entering)], dtype=np.int64)
+    legs = leg_values(mission)
+    tasks = [task_values(mission, t, u) for t, u in pairs]
+    pairs_of: dict[int, list[int]] = defaultdict(list)
+    for k, (t, _) in enumerate(pairs):
+        pairs_of[t].append(k)
     out = dict.fromkeys(OBJECTIVES, 0.0)
-    for t, task in enumerate(inst.tasks):
-        for name in SUMMED:
-            out[name] += sum(sorted(v[name] for v in by_task[t])[: task.uavs_required])
+    for name in SUMMED:  # each (task, UAV): its cheapest way in, then the task
+        way_in = np.full(len(pairs), np.inf)
+        np.minimum.at(way_in, of_pair, legs[name][entering])
+        way_in += np.array([values[name] for values in tasks])
+        for t, task in enumerate(inst.tasks):
+            ways = np.sort(way_in[pairs_of[t]])
+            out[name] += float(ways[np.isfinite(ways)][: task.uavs_required].sum())
     flyers_of: dict[int, list[int]] = defaultdict(list)
     for t, u in mission.x:
         flyers_of[t].append(u)

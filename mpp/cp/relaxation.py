@@ -53,13 +53,16 @@ class RoutingLP:
         # each round adds rows to a solved LP: its basis stays dual feasible
         lp.SetSolverSpecificParametersAsString("use_dual_simplex: true")
         self.lp = lp
-        self.cheapest: dict[tuple[int, int, int], dict[str, float]] = {}
-        for arc in mission.arcs:  # a leg's profiles: each objective at its least
-            values = leg_values(mission, arc)
-            key = (arc.u, arc.i, arc.j)
-            best = self.cheapest.setdefault(key, values)
-            for name, value in values.items():
-                best[name] = min(best[name], value)
+        keys = {(arc.u, arc.i, arc.j): None for arc in mission.arcs}  # legs, in order
+        index = {key: k for k, key in enumerate(keys)}
+        of_leg = np.array([index[arc.u, arc.i, arc.j] for arc in mission.arcs], dtype=np.int64)
+        least = {}
+        for name, values in leg_values(mission).items():  # a leg's profiles: the least
+            least[name] = np.full(len(index), np.inf)
+            np.minimum.at(least[name], of_leg, values)
+        self.cheapest = {key: {name: float(least[name][k]) for name in least}
+                         for key, k in index.items()}
+        """Each leg's least value of every summed objective, over its profiles."""
         self.y = {key: lp.NumVar(0.0, 1.0, "") for key in self.cheapest}
         self.x = {key: lp.NumVar(0.0, 1.0, "") for key in mission.x}
         self.task_cost = {(t, u): task_values(mission, t, u) for t, u in mission.x}
