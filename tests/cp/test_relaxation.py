@@ -6,7 +6,7 @@ from __future__ import annotations
 import random
 
 import pytest
-from bruteforce import INSTANCES, _inst, _pt, brute_force, brute_force_named, load
+from bruteforce import INSTANCES, brute_force, brute_force_named, instance_dict, load
 from random_missions import brute, small_mission
 
 import mpp.cp.relaxation as relaxation
@@ -62,12 +62,14 @@ def test_bounds_are_at_most_every_plan_of_random_missions(seed):
 
 
 def _two_clusters() -> dict:
-    """One URAV and three TPs on its meridian: n1 0.02 degree north of the base, f1 and
-    f2 a degree north (60 NM) and 0.02 degree apart."""
-    uav = {"id": "urav", "type": "URAV", "base": [-3.0, 40.0], "fuel_kg": 500}
-    tasks = [{"id": tid, "kind": "TP", "geometry": _pt(-3.0, lat), "duration_h": 0.1}
-             for tid, lat in (("n1", 40.02), ("f1", 41.0), ("f2", 41.02))]
-    return _inst("two_clusters", "A near task and a far pair on one meridian.", [uav], tasks)
+    """The hand mission's URAV with three TPs on its meridian instead of one: n1 0.02
+    degree north of the base, f1 and f2 a degree north (60 NM) and 0.02 degree apart."""
+    data = instance_dict("hand")
+    data["name"] = "two_clusters"
+    data["tasks"] = [{"id": tid, "kind": "TP", "duration_h": 0.1,
+                      "geometry": {"type": "Point", "coordinates": [-3.0, lat]}}
+                     for tid, lat in (("n1", 40.02), ("f1", 41.0), ("f2", 41.02))]
+    return data
 
 
 def test_subtour_cuts_lift_the_bound_to_the_tour(monkeypatch):
