@@ -87,12 +87,9 @@ def floors(mission: MissionModel) -> dict[str, float]:
         for t, task in enumerate(inst.tasks):
             ways = np.sort(way_in[pairs_of[t]])
             out[name] += float(ways[np.isfinite(ways)][: task.uavs_required].sum())
-    flyers_of: dict[int, list[int]] = defaultdict(list)
-    for t, u in mission.x:
-        flyers_of[t].append(u)
     tables = {u: reach(inst, u).hours for u in {u for _, u in mission.x}}
     for t, task in enumerate(inst.tasks):
-        flyers = flyers_of[t]
+        flyers = mission.flyers[t]
         if not flyers:
             continue
         start = task.window[0] if task.fixed else min(

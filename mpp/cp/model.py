@@ -176,6 +176,10 @@ class MissionModel:
                     lits = [m.new_bool_var(f"sens_{tasks[t].id}_{uav.id}_{s}") for s in sensors]
                     m.add(sum(lits) == lit)
                     self.sensor.update({(t, u, s): v for s, v in zip(sensors, lits, strict=True)})
+        self.flyers: list[list[int]] = [[] for _ in tasks]
+        """``flyers[t]``: the UAVs that may perform task t (those with an ``x[t, u]``)."""
+        for t, u in self.x:
+            self.flyers[t].append(u)
         self.fly = [m.new_bool_var(f"fly_{uav.id}") for uav in uavs]
         self.gcs: dict[tuple[int, int], cp_model.IntVar] = {}
         for u, uav in enumerate(uavs):
@@ -206,7 +210,7 @@ class MissionModel:
 
         # ------------------------------------------------------------- constraints
         for t, task in enumerate(tasks):
-            m.add(sum(self.x[t, u] for u in range(len(uavs)) if (t, u) in self.x)
+            m.add(sum(self.x[t, u] for u in self.flyers[t])
                   == task.uavs_required)
         self._gcs_constraints()
         self._dependencies()
@@ -433,12 +437,9 @@ class MissionModel:
         self.makespan = m.new_int_var(0, 2 * self.horizon, "makespan")
         for u in range(len(uavs)):
             m.add(self.makespan >= self.return_time[u])
-        flyers: list[list[int]] = [[] for _ in tasks]
-        for t, u in self.x:
-            flyers[t].append(u)
         for t, task in enumerate(tasks):  # a valid bound: some UAV ends t, then gets home
             homes = [reach(inst, u).hours[geo.exit_point[t], geo.base_point[u]]
-                     for u in flyers[t]]
+                     for u in self.flyers[t]]
             if homes:
                 end = self.offset[t] + task.duration_h + min(homes)
                 m.add(self.makespan >= self.start[t] + _ceil(end / q))

@@ -53,8 +53,7 @@ class RoutingLP:
         # each round adds rows to a solved LP: its basis stays dual feasible
         lp.SetSolverSpecificParametersAsString("use_dual_simplex: true")
         self.lp = lp
-        keys = {(arc.u, arc.i, arc.j): None for arc in mission.arcs}  # legs, in order
-        index = {key: k for k, key in enumerate(keys)}
+        index = {key: k for k, key in enumerate(mission.legs)}  # (u, i, j), any profile
         of_leg = np.array([index[arc.u, arc.i, arc.j] for arc in mission.arcs], dtype=np.int64)
         least = {}
         for name, values in leg_values(mission).items():  # a leg's profiles: the least
@@ -77,11 +76,10 @@ class RoutingLP:
             into[u, j].append(var)
         for t, task in enumerate(inst.tasks):
             self._row(task.uavs_required, task.uavs_required,
-                      [(1.0, self.x[t, u]) for u in range(len(inst.uavs)) if (t, u) in self.x])
+                      [(1.0, self.x[t, u]) for u in mission.flyers[t]])
         for u, uav in enumerate(inst.uavs):
-            tasks = [t for t in mission.nodes[u] if (t, u) in self.x]
-            for t in tasks:
-                node = mission.nodes[u].index(t) + 1
+            tasks = mission.nodes[u]  # x[t, u] exists exactly for these
+            for node, t in enumerate(tasks, start=1):
                 for side in (into[u, node], out[u, node]):
                     self._row(0.0, 0.0, [(1.0, v) for v in side] + [(-1.0, self.x[t, u])])
                 self._row(-math.inf, 0.0, [(1.0, self.x[t, u]), (-1.0, fly[u])])
