@@ -477,6 +477,10 @@ class MissionModel:
         units = 2 * len(inst.uavs) * per_ft[objective] + 2 * n_legs
         return units * self.unit[objective]
 
+    def resolution_units(self, objective: str) -> int:
+        """`resolution` in CP units, rounded down."""
+        return _floor(self.resolution(objective) / self.unit[objective])
+
     def to_units(self, objective: str, value: float) -> int:
         """The largest CP value whose real value is at most ``value``."""
         return _floor(value / self.unit[objective])

@@ -35,8 +35,9 @@ class Status(Enum):
 @dataclass(frozen=True)
 class Result:
     """A solve's outcome: the evaluated plan, and for the (first) objective its value and
-    the proven lower bound, both in the objective's own unit (the bound is CP-SAT's, less
-    the model's rounding resolution)."""
+    the proven lower bound, both in the objective's own unit (the bound is CP-SAT's less
+    the model's rounding resolution; once proven, the value less the gap limit, the
+    lexicographic slack and the resolution)."""
 
     status: Status
     objective: tuple[str, ...]
@@ -171,6 +172,13 @@ class Solver:
                 limit = min(limit, time_limit - (time.perf_counter() - began))
             if limit < math.inf:
                 solver.parameters.max_time_in_seconds = max(0.01, limit)
+            # proven to the CP values' own resolution (they are only that close to the
+            # plans' true values); closing the gap below it was most of the proof on 4d's
+            # sub-solves (docs/exact.md). A folded stage within f1's resolution r: then f1
+            # is within r of its best and f_k within (r + slack) / (slack + 1) units of its
+            # optimum (one unit with the enumeration's tie, whose slack exceeds r)
+            gap = mm.resolution_units(first if folded else name)
+            solver.parameters.absolute_gap_limit = gap
             model.minimize(expression)
             reporter = None if on_solution is None or k > 0 else _Reporter(
                 expression, mm.unit[name], began, on_solution)
@@ -193,11 +201,19 @@ class Solver:
             _hint_solution(model, solver)  # every variable: the next stage's first solution
         solution = None if kept is None else self._decode(kept[0], objective[: kept[1]],
                                                           tuple(bounds or ()))
+        # proven, f1's bound follows from the plan: CP-SAT's stopped anywhere within the
+        # gap, with the threads' timing, and would change the front file from run to run
+        margin = slack + mm.resolution_units(first) if proven else None
         return replace(self._result(objective, status, values, bound_units, solution,
-                                    time.perf_counter() - began),
+                                    time.perf_counter() - began, margin),
                        proven_stages=proven)
 
-    def _result(self, objective, status, values, bound_units, plan, seconds) -> Result:
+    def _result(self, objective, status, values, bound_units, plan, seconds,
+                margin: int | None = None) -> Result:
+        """The evaluated result. f1's bound is CP-SAT's, or with a ``margin`` (CP units;
+        the first stage proven within its gap limit, later ones holding f1 within the
+        slack) f1's value less the margin: the first stage's value was at least f1's less
+        the slack, and the optimum at least that less the gap limit."""
         mm = self.mission
         first = objective[0]
         if values is None:
@@ -212,8 +228,10 @@ class Solver:
             raise AssertionError(
                 "CP-SAT plan failed evaluate: " + "; ".join(map(str, verdict.violations)))
         st = Status.OPTIMAL if status == cp_model.OPTIMAL else Status.FEASIBLE
-        bound = None
-        if bound_units is not None:  # CP values overestimate by at most the resolution
+        bound = None  # CP values overestimate by at most the resolution
+        if margin is not None:
+            bound = verdict.objectives[first] - margin * mm.unit[first] - mm.resolution(first)
+        elif bound_units is not None:
             bound = min(verdict.objectives[first],
                         bound_units * mm.unit[first] - mm.resolution(first))
         return Result(st, objective, plan, verdict, verdict.objectives[first], bound,

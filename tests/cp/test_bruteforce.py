@@ -17,14 +17,15 @@ from bruteforce import (
     load,
 )
 
+from mpp.cp.model import MissionModel
 from mpp.cp.solve import Status, optimize
 from mpp.errors import InfeasibleError
 from mpp.evaluate import evaluate
 from mpp.io import instance_from_dict, plan_to_dict
 from mpp.model import OBJECTIVES
 
-REL, ABS = 1e-3, 1e-6
-"""CP works on a 1e-4 h grid with conservative rounding: values may differ this much."""
+ABS = 1e-6
+"""Evaluate's own rounding, beyond the model's resolution."""
 NAMES = sorted(INSTANCES)
 
 
@@ -109,7 +110,9 @@ def test_autonomy_binds():
 @pytest.mark.parametrize("objective", OBJECTIVES)
 @pytest.mark.parametrize("name", NAMES)
 def test_cp_optimum_equals_bruteforce(name, objective):
-    """optimize() is OPTIMAL, its plan passes evaluate, its value is the brute-force one."""
+    """optimize() is OPTIMAL, its plan passes evaluate, its value is the brute-force one
+    within what OPTIMAL means: at most two resolutions above it (CP values overstate a
+    plan by at most one, and the proof stops within one), and its bound is below it."""
     inst = load(name)
     best = brute_force_named(name).optima[objective]
     result = optimize(inst, objective, time_limit=30)
@@ -118,7 +121,9 @@ def test_cp_optimum_equals_bruteforce(name, objective):
     assert verdict.feasible, [str(v) for v in verdict.violations]
     assert math.isclose(verdict.objectives[objective], result.value, rel_tol=1e-9,
                         abs_tol=1e-9)
-    assert abs(result.value - best.value) <= REL * abs(best.value) + ABS, (
+    assert result.bound <= best.value + ABS
+    resolution = MissionModel(inst).resolution(objective)
+    assert best.value - ABS <= result.value <= best.value + 2 * resolution + ABS, (
         f"{name} {objective}: CP {result.value!r} vs brute force {best.value!r}\n"
         f"CP plan: {_plan_json(name, result.plan)}\n"
         f"brute-force plan: {_plan_json(name, best.plan)}")

@@ -6,6 +6,7 @@ import pytest
 
 from mpp.cp.complete import Completer
 from mpp.cp.explain import infeasible_core
+from mpp.cp.model import MissionModel
 from mpp.cp.solve import Solver, Status, optimize
 from mpp.errors import InfeasibleError
 from mpp.evaluate import evaluate
@@ -119,11 +120,14 @@ def test_on_solution_reports_each_improvement_of_the_first_objective():
 
 
 @pytest.mark.parametrize("name", ["3", "4a", "4c", "4e"])
-def test_the_repeated_first_objective_is_the_same_as_its_own_stage(name):
+def test_the_repeated_first_objective_is_the_same_as_its_own_stage(name, monkeypatch):
     """(f1, f2, f1) with a tie solves its last two stages as one call, minimising
     (slack + 1) f2 + f1; the answer must be the lexicographic one found by separate
     solves: f1's optimum v1, then f2 and then f1 under f1 <= v1 + slack. The wide tie
-    (5 %) lets plans trade f1 for f2 inside it, so a wrong weight changes the answer."""
+    (5 %) lets plans trade f1 for f2 inside it, so a wrong weight changes the answer.
+    Every stage is proven to the unit here, not to the model's resolution: otherwise the
+    two ways could each stop at a different plan within it."""
+    monkeypatch.setattr(MissionModel, "resolution_units", lambda self, objective: 0)
     inst = instance(name)
     solver = Solver(inst)
     for f1, f2 in (("distance_nm", "makespan_h"), ("fuel_kg", "makespan_h"),
