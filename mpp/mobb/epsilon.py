@@ -86,9 +86,11 @@ class _Search:
     """The later stages' time cap, as a multiple of the first stage's seconds
     (`Solver.solve`); from `STAGE_EFFORT`, doubled whenever a point it left unrefined
     turns out dominated."""
+    f1_gap: int = field(init=False)
+    """How far above its least f1 a proven first stage may stop (CP units)."""
     unrefined: set[tuple[int, ...]] = field(default_factory=set)
     """Points whose later stages were cut short: possibly dominated, they are dropped
-    when a later point is no worse (f1 up to the tie)."""
+    when a later point is no worse (f1 up to the tie and the gap limit: `no_worse`)."""
     overrun: float = 0.0
     """The most seconds a sub-solve has run past its time limit: loading the model into
     CP-SAT and its presolve are not cut by the limit (about 5 s at 100 tasks), so no
@@ -97,6 +99,7 @@ class _Search:
     def __post_init__(self) -> None:
         self.solver = Solver(self.instance)
         self.stage_effort = STAGE_EFFORT
+        self.f1_gap = self.solver.mission.resolution_units(self.objectives[0])
         low = floors(self.solver.mission)  # the certificate's ideal point before any solve
         self.ideal = [low[n] for n in self.objectives]
         self._hint_values = [(evaluate(self.instance, p).objectives, p) for p in self.hints]
@@ -124,10 +127,10 @@ class _Search:
         if result.plan is not None:
             key = self.key(result)
             cut = 1 <= result.proven_stages < len(stages)
-            if cut and any(k != key and _dominates(k, key) for k in self.found):
+            if cut and any(k != key and self.no_worse(k, key) for k in self.found):
                 self.stage_effort *= 2  # a cut stage left a plan the front already beats
                 return result
-            beaten = {k for k in self.unrefined if k != key and _dominates(key, k)}
+            beaten = {k for k in self.unrefined if k != key and self.no_worse(key, k)}
             if beaten:  # a stage was cut that should have gone on
                 self.stage_effort *= 2
                 self.unrefined -= beaten
@@ -140,6 +143,15 @@ class _Search:
                 if self.on_point is not None:
                     self.on_point(result)
         return result
+
+    def no_worse(self, a: tuple[int, ...], b: tuple[int, ...]) -> bool:
+        """Whether key ``a`` is no worse than ``b``, f1 up to the lexicographic tie (a
+        later stage's plan may sit anywhere within it) and the first stage's gap limit
+        (its proof stops within f1's resolution, `Solver.solve`): a cut plan's true
+        better twin may be found that much above it."""
+        allowance = max(1, int(LEXICOGRAPHIC_TIE * abs(b[0]))) + self.f1_gap
+        return a[0] <= b[0] + allowance and all(
+            x <= y for x, y in zip(a[1:], b[1:], strict=True))
 
     def key(self, result: Result) -> tuple[int, ...]:
         return tuple(result.cp_values[n] for n in self.objectives)
@@ -262,13 +274,6 @@ def settled(result: Result) -> bool:
     optimal. Its plan then attains the least f1 under them, which is all the enumeration
     needs; the later stages only make the plan non-dominated sooner."""
     return result.status == Status.INFEASIBLE or result.proven_stages >= 1
-
-
-def _dominates(a: tuple[int, ...], b: tuple[int, ...]) -> bool:
-    """Whether key ``a`` is no worse than ``b``, f1 up to the lexicographic tie (a later
-    stage's plan may sit anywhere within it)."""
-    return a[0] <= b[0] + max(1, int(LEXICOGRAPHIC_TIE * abs(b[0]))) and all(
-        x <= y for x, y in zip(a[1:], b[1:], strict=True))
 
 
 def _below(value: int) -> int:
