@@ -62,6 +62,13 @@ HINT_SHARE = 0.2
 """At most this share of a solve's time limit goes to completing its hint."""
 
 
+def gap_limit(mission: MissionModel, objective: str) -> int:
+    """How far above its optimum (CP units) a proven stage of ``objective`` may stop:
+    the model's resolution, within which CP values are only as close to their plans'
+    true values (docs/exact.md)."""
+    return mission.resolution_units(objective)
+
+
 def default_workers() -> int:
     """CP-SAT's portfolio of 8 workers: faster than one per core even on 2 cores
     (docs/benchmarks.md)."""
@@ -177,8 +184,7 @@ class Solver:
             # sub-solves (docs/exact.md). A folded stage within f1's resolution r: then f1
             # is within r of its best and f_k within (r + slack) / (slack + 1) units of its
             # optimum (one unit with the enumeration's tie, whose slack exceeds r)
-            gap = mm.resolution_units(first if folded else name)
-            solver.parameters.absolute_gap_limit = gap
+            solver.parameters.absolute_gap_limit = gap_limit(mm, first if folded else name)
             model.minimize(expression)
             reporter = None if on_solution is None or k > 0 else _Reporter(
                 expression, mm.unit[name], began, on_solution)
@@ -203,7 +209,7 @@ class Solver:
                                                           tuple(bounds or ()))
         # proven, f1's bound follows from the plan: CP-SAT's stopped anywhere within the
         # gap, with the threads' timing, and would change the front file from run to run
-        margin = slack + mm.resolution_units(first) if proven else None
+        margin = slack + gap_limit(mm, first) if proven else None
         return replace(self._result(objective, status, values, bound_units, solution,
                                     time.perf_counter() - began, margin),
                        proven_stages=proven)

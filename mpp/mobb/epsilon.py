@@ -32,7 +32,7 @@ from dataclasses import dataclass, field, replace
 from mpp.cp.floors import floors
 from mpp.cp.precheck import precheck
 from mpp.cp.relaxation import routing_bounds
-from mpp.cp.solve import Result, Solver, Status
+from mpp.cp.solve import Result, Solver, Status, gap_limit
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
@@ -99,7 +99,7 @@ class _Search:
     def __post_init__(self) -> None:
         self.solver = Solver(self.instance)
         self.stage_effort = STAGE_EFFORT
-        self.f1_gap = self.solver.mission.resolution_units(self.objectives[0])
+        self.f1_gap = gap_limit(self.solver.mission, self.objectives[0])
         low = floors(self.solver.mission)  # the certificate's ideal point before any solve
         self.ideal = [low[n] for n in self.objectives]
         self._hint_values = [(evaluate(self.instance, p).objectives, p) for p in self.hints]

@@ -4,9 +4,9 @@ from pathlib import Path
 
 import pytest
 
+import mpp.cp.solve
 from mpp.cp.complete import Completer
 from mpp.cp.explain import infeasible_core
-from mpp.cp.model import MissionModel
 from mpp.cp.solve import Solver, Status, optimize
 from mpp.errors import InfeasibleError
 from mpp.evaluate import evaluate
@@ -127,7 +127,7 @@ def test_the_repeated_first_objective_is_the_same_as_its_own_stage(name, monkeyp
     (5 %) lets plans trade f1 for f2 inside it, so a wrong weight changes the answer.
     Every stage is proven to the unit here, not to the model's resolution: otherwise the
     two ways could each stop at a different plan within it."""
-    monkeypatch.setattr(MissionModel, "resolution_units", lambda self, objective: 0)
+    monkeypatch.setattr(mpp.cp.solve, "gap_limit", lambda mission, objective: 0)
     inst = instance(name)
     solver = Solver(inst)
     for f1, f2 in (("distance_nm", "makespan_h"), ("fuel_kg", "makespan_h"),
