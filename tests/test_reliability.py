@@ -36,13 +36,33 @@ def test_sigint_during_ga_writes_an_inexact_front(tmp_path):
     assert front.stats["interrupted"] is True
 
 
-def test_same_arguments_give_byte_identical_exact_fronts(tmp_path):
-    """Two exact-front runs with the same arguments write identical files."""
+def test_one_worker_gives_byte_identical_exact_fronts(tmp_path):
+    """Two one-worker exact-front runs with the same arguments write identical files
+    (CP-SAT's single-thread search is deterministic)."""
     texts = []
     for name in ("a.json", "b.json"):
-        assert main(["front", str(ROOT / "instances/4c.json"), "-o", str(tmp_path / name)]) == 0
+        assert main(["front", str(ROOT / "instances/4c.json"), "--workers", "1",
+                     "-o", str(tmp_path / name)]) == 0
         texts.append((tmp_path / name).read_text())
     assert texts[0] == texts[1]
+
+
+def test_the_portfolio_gives_the_same_points_within_the_resolution(tmp_path):
+    """With the default 8-worker portfolio, whose threads' timing decides where a proof
+    stops within the model's resolution (and so which of the tied plans is kept), two
+    runs give the same points up to what the README's merge rule allows: 1e-4 relative
+    plus the resolution (twice: a CP value overestimates by up to one, a proof stops
+    within one)."""
+    fronts = []
+    for name in ("a.json", "b.json"):
+        assert main(["front", str(ROOT / "instances/4c.json"), "-o", str(tmp_path / name)]) == 0
+        fronts.append(json.loads((tmp_path / name).read_text()))
+    first, second = fronts
+    assert len(first["points"]) == len(second["points"]) > 1
+    resolution = [first["stats"]["resolution"][n] for n in first["objectives"]]
+    for p, q in zip(first["points"], second["points"], strict=True):
+        assert all(abs(a - b) <= 1e-4 * abs(a) + 2 * r
+                   for a, b, r in zip(p, q, resolution, strict=True))
 
 
 def test_existing_output_is_kept_without_force(tmp_path, capsys):
