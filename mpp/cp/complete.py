@@ -24,7 +24,7 @@ from collections.abc import Callable, Sequence
 
 from ortools.sat.python import cp_model
 
-from mpp.cp.model import DEPOT
+from mpp.cp.model import DEPOT, MissionModel
 from mpp.cp.solve import Solver, configure
 from mpp.model import Instance, Plan
 
@@ -51,7 +51,8 @@ class Completer:
                  time_limit: float | None = DEFAULT_TIME_LIMIT, workers: int | None = 1,
                  cache_size: int | None = 100_000) -> None:
         self.instance = instance
-        self.solver = Solver(instance)
+        # the fixed decisions are the plan's own UAVs: no order among interchangeable ones
+        self.solver = Solver(instance, MissionModel(instance, symmetry_breaking=False))
         self.objective = objective
         self.model = self.solver.mission.model.clone()
         self.model.minimize(self.solver.mission.objective[objective])

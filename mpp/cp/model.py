@@ -31,6 +31,7 @@ import numpy as np
 from ortools.sat.python import cp_model
 
 from mpp.cp.precheck import pair_obstacles, reach
+from mpp.cp.symmetry import interchangeable
 from mpp.model import ALLEN_CONDITIONS, OBJECTIVES, Instance
 
 DEFAULT_TIME_UNIT_H = 1e-5
@@ -113,6 +114,10 @@ class MissionModel:
     explain: bool = False
     """Guard each dependency, GCS capacity and UAV limit by a literal in `groups`, so that
     an infeasible instance can be explained by the groups in an infeasible core."""
+    symmetry_breaking: bool = True
+    """Order interchangeable UAVs by their first task (`mpp.cp.symmetry`): off where the
+    caller fixes decisions of a given plan (`mpp.cp.complete`), on elsewhere (a hint is
+    relabelled first: `Solver`)."""
     model: cp_model.CpModel = field(default_factory=cp_model.CpModel)
     groups: dict[str, cp_model.IntVar] = field(default_factory=dict)
 
@@ -215,6 +220,8 @@ class MissionModel:
         self._gcs_constraints()
         self._dependencies()
         self._objectives_and_limits()
+        if self.symmetry_breaking:
+            self._order_interchangeable()
 
     # --------------------------------------------------------------- sequencing
     def _sequencing(self, u: int) -> None:
@@ -356,6 +363,24 @@ class MissionModel:
                 if not ok:
                     for lit in lits:
                         m.add_bool_or([~lit, ~self.gcs[u, g]])
+
+    def _order_interchangeable(self) -> None:
+        """Within each class of interchangeable UAVs (`mpp.cp.symmetry`), UAV b after a
+        performs task t only if a performs t or an earlier task."""
+        m = self.model
+        for members in interchangeable(self.instance):
+            for a, b in zip(members, members[1:], strict=False):
+                assert self.nodes[a] == self.nodes[b]
+                m.add_implication(self.fly[b], self.fly[a])
+                seen: cp_model.IntVar | None = None  # a performs t or an earlier task
+                for t in self.nodes[a]:
+                    if seen is None:
+                        seen = self.x[t, a]
+                    else:
+                        upto = m.new_bool_var(f"first_{self.instance.uavs[a].id}_le_{t}")
+                        m.add_max_equality(upto, [seen, self.x[t, a]])
+                        seen = upto
+                    m.add_implication(self.x[t, b], seen)
 
     # ------------------------------------------------------------ dependencies
     def _dependencies(self) -> None:

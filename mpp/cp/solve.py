@@ -13,6 +13,7 @@ from enum import Enum
 from ortools.sat.python import cp_model
 
 from mpp.cp.model import DEPOT, MissionModel, weighted
+from mpp.cp.symmetry import canonical
 from mpp.errors import MppError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.model import OBJECTIVES, Assignment, FrozenMap, Instance, Plan, TaskPlan, UavPlan
@@ -321,8 +322,11 @@ class Solver:
     def _add_hint(self, model: cp_model.CpModel, plan: Plan
                   ) -> list[tuple[cp_model.IntVar, bool]]:
         """Hint the decisions of ``plan`` (assignments, legs, profiles, GCSs) and its
-        start times; returns the hinted decisions."""
+        start times, its interchangeable UAVs in the model's order; returns the hinted
+        decisions."""
         mm, inst = self.mission, self.instance
+        if mm.symmetry_breaking:
+            plan = canonical(inst, plan)
         decisions: list[tuple[cp_model.IntVar, bool]] = []
         on: set[tuple[int, int, int, str]] = set()
         for u, uav in enumerate(inst.uavs):
