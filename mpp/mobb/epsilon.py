@@ -29,9 +29,9 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 
+from mpp.cp.columns import relaxation_bounds
 from mpp.cp.floors import floors
 from mpp.cp.precheck import precheck
-from mpp.cp.relaxation import routing_bounds
 from mpp.cp.solve import Result, Solver, Status, gap_limit
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
@@ -254,11 +254,13 @@ class _Search:
         self.proven = False
 
     def relax(self, deadline: float | None) -> None:
-        """Raise the ideal point of summed objectives to the routing relaxation's bounds
-        (`mpp.cp.relaxation`), computed until ``deadline``: for a front cut short, where
-        no sub-solve proved the ideal."""
+        """Raise the ideal point of summed objectives to the routing and route
+        relaxations' bounds (`mpp.cp.columns`, its columns started from the plans found
+        and hinted), computed until ``deadline``: for a front cut short, where no
+        sub-solve proved the ideal."""
         left = math.inf if deadline is None else max(0.0, deadline - time.monotonic())
-        bounds = routing_bounds(self.solver.mission, self.objectives, left)
+        plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
+        bounds = relaxation_bounds(self.solver.mission, self.objectives, left, plans)
         for i, name in enumerate(self.objectives):
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
 
@@ -287,9 +289,10 @@ def _below(value: int) -> int:
 EXTREME_SHARE = 0.1
 """Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""
 
-RELAXATION_SHARE = 0.1
-"""Share of a bounded run's time kept for the routing relaxation after an unfinished
-enumeration (`_Search.relax`)."""
+RELAXATION_SHARE = 0.25
+"""Share of a bounded run's time kept for the routing and route relaxations after an
+unfinished enumeration (`_Search.relax`): the route relaxation's column generation
+takes 25-35 s at 18 tasks and 100-170 s at 25 (`docs/benchmarks.md`)."""
 
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
@@ -304,9 +307,9 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     range of f2 has its own) the points found so far come back with ``exact=False``.
     A sweep cut short is followed by one solve per objective i >= 2 alone, for the far
     ends of the front and the ideal point (`EXTREME_SHARE` of the time and one
-    sub-solve of the budget are kept for each), then by the routing relaxation for the
-    ideal point of the summed objectives (`RELAXATION_SHARE` of the time; without a time
-    limit, up to its round limit).
+    sub-solve of the budget are kept for each), then by the routing and route
+    relaxations for the ideal point of the summed objectives (`RELAXATION_SHARE` of the
+    time; without a time limit, until their own limits).
     ``stats`` holds the lower bound set (``lower_bounds``) and the certified ``gap``.
     ``hints`` (plans, e.g. the heuristic's front) hint the sub-solves. With an
     ``executor``, a 2-objective front is split into ``parts`` ranges of f2 solved

@@ -1,0 +1,323 @@
+"""The route relaxation: a lower bound on a summed objective by column generation over
+single-UAV routes, tighter than the flows of `mpp.cp.relaxation`.
+
+A plan is a set of routes, one per flying UAV, each task in ``uavs_required`` of them.
+The master LP takes routes fractionally: each task covered at least ``uavs_required``
+times, each UAV's routes summing to at most one. Its columns come from one pricing
+problem per UAV, solved by CP-SAT: the route of least reduced cost (its legs at their
+cheapest and its tasks as in the routing relaxation, less the tasks' duals) among those
+that keep
+
+- the time network: every two of its tasks at least `MissionModel.min_diff` apart, each
+  leg after the task before it, flown at its fastest;
+- the UAV's autonomy, from its departure to its return, loiters included; its range and
+  fuel, and its autonomy again, spent as in the routing relaxation;
+- its vehicle dependencies: a same-UAV pair both or neither, a different-UAV pair not both.
+
+Whatever the duals pi >= 0, Lagrangian duality bounds every plan's value by
+
+    sum_t pi_t * uavs_required_t + sum_u min(0, least reduced cost of a route of u),
+
+and CP-SAT's proven bound on each pricing problem may stand for its least reduced cost,
+so every iteration gives a bound, even one whose pricing was cut short (the Lagrangian
+bound of column generation: Lübbecke and Desrosiers 2005, "Selected topics in column
+generation", Operations Research 53(6)). Left out, so that it stays a relaxation: the
+Allen dependencies across UAVs beyond the time network, the GCS rules, and any loiter a
+route's timing forces beyond what the time network forces on each leg alone. Every
+time and value is rounded towards the relaxation (a leg's least time floored, less a CP
+unit; costs floored in `COST_SCALE` units).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from typing import NamedTuple
+
+from ortools.linear_solver import pywraplp
+from ortools.sat.python import cp_model
+
+from mpp.cp.floors import SUMMED
+from mpp.cp.model import DEPOT, MissionModel
+from mpp.cp.relaxation import BOUND_DERATE, RoutingLP
+from mpp.evaluate import LIMIT_TOLERANCE, evaluate
+from mpp.model import Plan
+
+COST_SCALE = 1000
+"""Pricing costs are integers: the objective's units times this, floored."""
+
+QUICK_EFFORT = 1.0
+"""CP-SAT's deterministic time for a first pricing solve (about seconds)."""
+
+FULL_EFFORT = 30.0
+"""CP-SAT's deterministic time for a pricing solve when the quick ones found no column."""
+
+ROUTES_PER_SOLVE = 5
+"""Columns a pricing solve adds at most: its best routes of negative reduced cost."""
+
+MAX_ITERATIONS = 500
+"""Master LP solves at most."""
+
+
+class Route(NamedTuple):
+    """The tasks UAV ``u`` flies in a known plan, and what they cost it (`SUMMED`)."""
+
+    u: int
+    tasks: frozenset[int]
+    values: Mapping[str, float]
+
+
+def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
+    """The routes of the feasible ``plans``, to start the master LP from."""
+    inst = mission.instance
+    routes = []
+    for plan in plans:
+        verdict = evaluate(inst, plan)
+        if not verdict.feasible:
+            continue
+        for uav_id, line in verdict.timelines.items():
+            tasks = frozenset(inst.task_index[v.task] for v in line.visits)
+            values = {name: getattr(line, name) for name in SUMMED}
+            routes.append(Route(inst.uav_index[uav_id], tasks, values))
+    return routes
+
+
+class _Pricing:
+    """UAV u's pricing problem: its routes as a CP-SAT circuit; the objective is set per
+    call from the duals."""
+
+    def __init__(self, relaxation: RoutingLP, u: int) -> None:
+        mission = relaxation.mission
+        inst, q, n = mission.instance, mission.time_unit_h, len(mission.instance.tasks)
+        self.relaxation, self.u = relaxation, u
+        self.tasks = mission.nodes[u]  # node k + 1 is tasks[k]
+        m = self.model = cp_model.CpModel()
+        fly = m.new_bool_var("fly")
+        self.visit = [m.new_bool_var(f"v{t}") for t in self.tasks]
+        diff = mission.min_diff
+        start = []
+        for t, lit in zip(self.tasks, self.visit, strict=True):
+            m.add_implication(lit, fly)
+            early, late = (0, mission.horizon) if diff is None else (diff[n, t], -diff[t, n])
+            start.append(m.new_int_var(max(0, int(early) - 1), int(late) + 1, ""))
+        if diff is not None:  # pairs kept apart by more than their windows imply
+            for a, ta in enumerate(self.tasks):
+                for b, tb in enumerate(self.tasks):
+                    if a != b and diff[ta, tb] > diff[ta, n] + diff[n, tb]:
+                        m.add(start[b] - start[a] >= int(diff[ta, tb]) - 2)
+        fastest: dict[tuple[int, int], float] = {}
+        for arc in mission.arcs_of[u]:
+            fastest[arc.i, arc.j] = min(fastest.get((arc.i, arc.j), math.inf), arc.hours)
+        uav = inst.uavs[u]
+        horizon = 2 * mission.horizon
+        departure, back = m.new_int_var(0, horizon, ""), m.new_int_var(0, horizon, "")
+        m.add(back - departure <= math.ceil(uav.autonomy_h * (1 + LIMIT_TOLERANCE) / q) + 2)
+        circuit = [(DEPOT, DEPOT, ~fly)] + [(k + 1, k + 1, ~v) for k, v in enumerate(self.visit)]
+        self.legs: dict[tuple[int, int], cp_model.IntVar] = {}
+        for (i, j), hours in fastest.items():
+            lit = self.legs[i, j] = m.new_bool_var("")
+            circuit.append((i, j, lit))
+            before = 0.0 if i == DEPOT else inst.tasks[self.tasks[i - 1]].duration_h
+            least = math.floor((before + hours) / q) - 1
+            if i == DEPOT:
+                m.add(departure <= start[j - 1] - least).only_enforce_if(lit)
+            elif j == DEPOT:
+                m.add(back >= start[i - 1] + least).only_enforce_if(lit)
+            else:
+                m.add(start[j - 1] >= start[i - 1] + least).only_enforce_if(lit)
+        m.add_circuit(circuit)
+        for name, limit in (("flight_time_h", uav.autonomy_h), ("distance_nm", uav.range_nm),
+                            ("fuel_kg", uav.fuel_kg)):
+            scale = 1e6 / max(limit, 1e-9)
+            m.add(sum(math.floor(scale * v) * lit for v, lit in self._terms(name)) <= math.ceil(
+                scale * limit * (1 + LIMIT_TOLERANCE)))
+        position = {t: k for k, t in enumerate(self.tasks)}
+        for dep in inst.dependencies:
+            if dep.type not in ("same_uav", "diff_uav"):
+                continue
+            a, b = (position.get(inst.task_index[t]) for t in (dep.a, dep.b))
+            if dep.type == "diff_uav" and a is not None and b is not None:
+                m.add(self.visit[a] + self.visit[b] <= 1)
+            elif dep.type == "same_uav":
+                if a is not None and b is not None:
+                    m.add(self.visit[a] == self.visit[b])
+                for k in (a, b):
+                    if k is not None and (a is None or b is None):  # the other is not u's
+                        m.add(self.visit[k] == 0)
+        self.solver = cp_model.CpSolver()
+        self.solver.parameters.num_workers = 1
+
+    def _terms(self, name: str, duals: Sequence[float] | None = None
+               ) -> list[tuple[float, cp_model.IntVar]]:
+        """What each leg and task costs the route in ``name`` (as the routing relaxation),
+        less the task's dual if ``duals`` are given."""
+        relax, u = self.relaxation, self.u
+        terms = [(relax.cheapest[u, i, j][name], lit) for (i, j), lit in self.legs.items()]
+        for t, v in zip(self.tasks, self.visit, strict=True):
+            terms.append((relax.task_cost[t, u][name] - (0.0 if duals is None else duals[t]), v))
+        return terms
+
+    def price(self, name: str, duals: Sequence[float], once: float, effort: float,
+              seconds: float) -> tuple[float, list[Route], bool]:
+        """A lower bound on the least cost of u's routes less their tasks' ``duals``, the
+        routes of negative reduced cost (less ``once``, the dual of u's one route too) the
+        search met (best last, at most `ROUTES_PER_SOLVE`), and whether
+        the bound is proven to be the least."""
+        terms = [(math.floor(COST_SCALE * value), lit) for value, lit in self._terms(name, duals)]
+        self.model.minimize(sum(c * lit for c, lit in terms))
+        params = self.solver.parameters
+        params.max_deterministic_time = effort
+        params.max_time_in_seconds = max(0.01, seconds)
+        costs = self._terms(name)
+        met = _Routes(self, costs, duals, once)
+        status = self.solver.solve(self.model, met)
+        trivial = sum(min(0, c) for c, _ in terms)  # every task of negative cost, no leg
+        if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return trivial / COST_SCALE, [], False
+        bound = min(0.0, max(trivial, self.solver.best_objective_bound) / COST_SCALE)
+        return bound, [Route(self.u, tasks, {name: value})
+                       for tasks, value in met.routes[-ROUTES_PER_SOLVE:]], (
+            status == cp_model.OPTIMAL)
+
+
+class _Routes(cp_model.CpSolverSolutionCallback):
+    """The routes of negative reduced cost among a pricing search's solutions (a
+    floored cost may be negative where the route's own is not: those are left out)."""
+
+    def __init__(self, pricing: _Pricing, costs: list, duals: Sequence[float],
+                 once: float) -> None:
+        super().__init__()
+        self.pricing, self.costs, self.duals, self.once = pricing, costs, duals, once
+        self.routes: list[tuple[frozenset[int], float]] = []
+
+    def on_solution_callback(self) -> None:
+        tasks = frozenset(t for t, v in zip(self.pricing.tasks, self.pricing.visit, strict=True)
+                          if self.boolean_value(v))
+        value = sum(c for c, lit in self.costs if self.boolean_value(lit))
+        if value - sum(self.duals[t] for t in tasks) - self.once < -1e-6 * max(1.0, value):
+            self.routes.append((tasks, value))
+
+
+class ColumnGeneration:
+    """The route relaxation of one mission; its pricing problems are kept across
+    objectives."""
+
+    def __init__(self, relaxation: RoutingLP, routes: Sequence[Route] = ()) -> None:
+        self.relaxation = relaxation
+        self.routes = list(routes)
+        mission = relaxation.mission
+        self.pricing = [_Pricing(relaxation, u) for u in range(len(mission.instance.uavs))
+                        if mission.nodes[u]]
+
+    def bound(self, name: str, time_limit: float = math.inf, floor: float = 0.0) -> float:
+        """A lower bound on ``name`` (one of `SUMMED`) over every plan, the best
+        Lagrangian bound of the iterations until the master LP's optimum is proven,
+        `MAX_ITERATIONS` or ``time_limit`` seconds; at least ``floor`` (a known bound)."""
+        deadline = time.monotonic() + time_limit
+        inst = self.relaxation.mission.instance
+        required = [task.uavs_required for task in inst.tasks]
+        lp = pywraplp.Solver.CreateSolver("GLOP")
+        cover = [lp.Constraint(r, lp.infinity()) for r in required]
+        once = {p.u: lp.Constraint(-lp.infinity(), 1.0) for p in self.pricing}
+        objective = lp.Objective()
+        objective.SetMinimization()
+        for row, penalty in zip(cover, self._penalties(name), strict=True):
+            slack = lp.NumVar(0.0, lp.infinity(), "")  # the master is feasible from the start
+            row.SetCoefficient(slack, 1.0)
+            objective.SetCoefficient(slack, penalty)
+        columns: dict[tuple[int, frozenset[int]], pywraplp.Variable] = {}
+
+        def add(route: Route) -> bool:
+            """Add the route's column, or lower its cost; whether the master changed."""
+            key = (route.u, route.tasks)
+            if key in columns:  # the same tasks: keep the cheaper way to fly them
+                var = columns[key]
+                if objective.GetCoefficient(var) <= route.values[name]:
+                    return False
+                objective.SetCoefficient(var, route.values[name])
+                return True
+            var = columns[key] = lp.NumVar(0.0, lp.infinity(), "")
+            for t in route.tasks:
+                cover[t].SetCoefficient(var, 1.0)
+            once[route.u].SetCoefficient(var, 1.0)
+            objective.SetCoefficient(var, route.values[name])
+            return True
+
+        for route in self.routes:
+            if route.tasks and name in route.values and route.u in once:
+                add(route)
+        best = floor
+        for _ in range(MAX_ITERATIONS):
+            if lp.Solve() != pywraplp.Solver.OPTIMAL:
+                break
+            master = objective.Value()
+            duals = [max(0.0, row.dual_value()) for row in cover]
+            bound, found = self._price(name, duals, {u: row.dual_value()
+                                                     for u, row in once.items()}, deadline)
+            best = max(best, bound * (1 - BOUND_DERATE))
+            changed = [add(route) for route in found]  # all added, not just the first
+            if not any(changed) or bound >= master - 1e-7 * abs(master):
+                break
+        return best
+
+    def _penalties(self, name: str) -> list[float]:
+        """Each task's slack cost in the master: twice its dearest sortie alone (any
+        positive price keeps the bound valid; a realistic one keeps the first duals, and
+        so the first pricing solves, near the final ones)."""
+        relax = self.relaxation
+        mission = relax.mission
+        dearest = [0.0] * len(mission.instance.tasks)
+        for (u, i, j), values in relax.cheapest.items():
+            if i == DEPOT and j != DEPOT and (u, j, DEPOT) in relax.cheapest:
+                t = mission.nodes[u][j - 1]
+                alone = (values[name] + relax.task_cost[t, u][name]
+                         + relax.cheapest[u, j, DEPOT][name])
+                dearest[t] = max(dearest[t], alone)
+        return [1.0 + 2.0 * value for value in dearest]
+
+    def _price(self, name: str, duals: list[float], once: dict[int, float],
+               deadline: float) -> tuple[float, list]:
+        """The Lagrangian bound of ``duals`` (the tasks') and the routes of negative
+        reduced cost (``once``: the duals of the UAVs' one route each):
+        quick solves first, full ones if these found none and did not all prove."""
+        required = self.relaxation.mission.instance.tasks
+        base = sum(d * task.uavs_required for d, task in zip(duals, required, strict=True))
+        least: dict[int, float] = {}  # a bound for every UAV, or no bound at all
+        proven: set[int] = set()
+        found: list[Route] = []
+        for effort in (QUICK_EFFORT, FULL_EFFORT):
+            for pricing in self.pricing:
+                if pricing.u in proven:
+                    continue
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return -math.inf, []
+                bound, routes, optimal = pricing.price(name, duals, once[pricing.u], effort, left)
+                least[pricing.u] = max(least.get(pricing.u, -math.inf), bound)
+                if optimal:
+                    proven.add(pricing.u)
+                found += routes
+            if found:
+                break
+        return base + sum(min(0.0, b) for b in least.values()), found
+
+
+def relaxation_bounds(mission: MissionModel, objectives: Sequence[str],
+                      time_limit: float = math.inf, plans: Iterable[Plan] = ()) -> dict[str, float]:
+    """For each summed objective among ``objectives``: the routing relaxation's bound,
+    raised by the route relaxation's, starting from the routes of ``plans``; within
+    ``time_limit`` seconds in all, shared evenly by the objectives."""
+    names = [n for n in objectives if n in SUMMED]
+    if not names or not mission.x:
+        return {}
+    deadline = time.monotonic() + time_limit
+    flows = RoutingLP(mission)
+    columns = ColumnGeneration(flows, plan_routes(mission, plans))
+    bounds = {}
+    for k, name in enumerate(names):
+        share = max(0.0, deadline - time.monotonic()) / (len(names) - k)
+        began = time.monotonic()
+        low = flows.bound(name, share)
+        bounds[name] = columns.bound(name, share - (time.monotonic() - began), floor=low)
+    return bounds

@@ -1,0 +1,107 @@
+"""The route relaxation (`mpp.cp.columns`) against hand optima and the brute force: never
+above an optimum or a plan, never below the routing relaxation, exact where one UAV
+flies every task, and valid however early it stops."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from bruteforce import INSTANCES, brute_force, brute_force_named, load
+from random_missions import brute, small_mission
+from test_relaxation import _two_clusters
+
+import mpp.cp.columns as columns
+import mpp.cp.relaxation as relaxation
+from mpp.cp.columns import ColumnGeneration, plan_routes, relaxation_bounds
+from mpp.cp.floors import SUMMED
+from mpp.cp.model import MissionModel
+from mpp.cp.relaxation import RoutingLP, routing_bounds
+from mpp.cp.solve import optimize
+from mpp.evaluate import evaluate
+from mpp.io import instance_from_dict
+from mpp.model import OBJECTIVES
+
+SEEDS = [f"columns:{k}" for k in range(12)]
+
+
+def _below(bound: float, value: float) -> bool:
+    return bound <= value + 1e-9 * max(1.0, abs(value))
+
+
+@pytest.mark.parametrize("name", sorted(INSTANCES))
+def test_bounds_lie_between_the_flows_and_the_brute_force_optima(name):
+    """On every named tiny mission (windows, loiter, a two-UAV map, NFZs, GCS rules)."""
+    mission = MissionModel(load(name))
+    bounds = relaxation_bounds(mission, SUMMED)
+    flows = routing_bounds(mission, SUMMED)
+    optima = brute_force_named(name).optima
+    for objective in SUMMED:
+        assert _below(bounds[objective], optima[objective].value), objective
+        assert _below(flows[objective], bounds[objective]), objective
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_bounds_are_at_most_every_plan_of_random_missions(seed):
+    """On random missions (NFZs, Allen and vehicle dependencies, multi-UAV maps, binding
+    limits), started from the optimal plans' routes, no plan the brute force evaluates
+    is below a route bound."""
+    _, instance, decision_sets = small_mission(random.Random(seed), 800)
+    found = brute(instance, decision_sets)
+    mission = MissionModel(instance)
+    plans = [optimize(instance, [name]).plan for name in ("distance_nm", "makespan_h")
+             if found.vectors]  # infeasible missions have no plan to start from
+    bounds = relaxation_bounds(mission, SUMMED, plans=[p for p in plans if p is not None])
+    for vector in found.vectors:
+        for objective, value in zip(OBJECTIVES, vector, strict=True):
+            if objective in bounds:
+                assert _below(bounds[objective], value), (objective, bounds[objective], value)
+
+
+@pytest.mark.parametrize("seed", SEEDS[:6])
+def test_a_generation_cut_short_is_still_a_bound(seed, monkeypatch):
+    """One master LP and pricing solves of almost no effort: the Lagrangian bound of
+    whatever duals the first master gives is still below every plan."""
+    monkeypatch.setattr(columns, "MAX_ITERATIONS", 1)
+    monkeypatch.setattr(columns, "QUICK_EFFORT", 1e-4)
+    monkeypatch.setattr(columns, "FULL_EFFORT", 1e-4)
+    rng = random.Random(seed)
+    while True:  # a mission with plans, so that the bound is held to something
+        _, instance, decision_sets = small_mission(rng, 800)
+        found = brute(instance, decision_sets)
+        if found.vectors:
+            break
+    generation = ColumnGeneration(RoutingLP(MissionModel(instance)))
+    for objective in SUMMED:
+        bound = generation.bound(objective)
+        least = min(vector[OBJECTIVES.index(objective)] for vector in found.vectors)
+        assert _below(bound, least), objective
+
+
+def test_one_uav_makes_the_master_integral(monkeypatch):
+    """One URAV and three TPs (`test_relaxation._two_clusters`): the master must put all
+    its weight on routes through every task, so the route bound is the tour itself,
+    even from the flows' first LP (no subtour cuts, some 120 NM short of the tour)."""
+    instance = instance_from_dict(_two_clusters())
+    optimum = brute_force(instance, ["distance_nm"]).optima["distance_nm"].value
+    monkeypatch.setattr(relaxation, "MAX_ROUNDS", 1)
+    mission = MissionModel(instance)
+    uncut = routing_bounds(mission, ["distance_nm"])["distance_nm"]
+    bound = relaxation_bounds(mission, ["distance_nm"])["distance_nm"]
+    assert uncut < optimum - 100
+    # the pricing floors each of the tour's 4 legs and 3 tasks to 1 / COST_SCALE
+    assert optimum - 7 / columns.COST_SCALE <= bound <= optimum
+
+
+def test_plan_routes_are_the_plans_sorties_at_their_values():
+    """A plan's routes: one per flying UAV, its tasks, and what the evaluator says it
+    spends (their sum is the plan's objective)."""
+    instance = load("fixed_windows")
+    plan = optimize(instance, ["distance_nm"]).plan
+    routes = plan_routes(MissionModel(instance), [plan])
+    assert {instance.uavs[r.u].id for r in routes} == set(plan.uavs)
+    for route in routes:
+        uav_id = instance.uavs[route.u].id
+        assert route.tasks == {instance.task_index[t] for t in plan.uavs[uav_id].sequence}
+    total = sum(r.values["distance_nm"] for r in routes)
+    assert total == pytest.approx(evaluate(instance, plan).objectives["distance_nm"], rel=1e-9)
