@@ -200,15 +200,22 @@ class _Routes(cp_model.CpSolverSolutionCallback):
 
 
 class ColumnGeneration:
-    """The route relaxation of one mission; its pricing problems are kept across
+    """The route relaxation of one mission; its pricing problems are built when first
+    needed (within the deadline: at 100 tasks each takes a while) and kept across
     objectives."""
 
     def __init__(self, relaxation: RoutingLP, routes: Sequence[Route] = ()) -> None:
         self.relaxation = relaxation
         self.routes = list(routes)
         mission = relaxation.mission
-        self.pricing = [_Pricing(relaxation, u) for u in range(len(mission.instance.uavs))
-                        if mission.nodes[u]]
+        self.flyers = [u for u in range(len(mission.instance.uavs)) if mission.nodes[u]]
+        self._pricing: dict[int, _Pricing] = {}
+
+    def pricing(self, u: int) -> _Pricing:
+        """UAV u's pricing problem."""
+        if u not in self._pricing:
+            self._pricing[u] = _Pricing(self.relaxation, u)
+        return self._pricing[u]
 
     def bound(self, name: str, time_limit: float = math.inf, floor: float = 0.0) -> float:
         """A lower bound on ``name`` (one of `SUMMED`) over every plan, the best
@@ -219,7 +226,7 @@ class ColumnGeneration:
         required = [task.uavs_required for task in inst.tasks]
         lp = pywraplp.Solver.CreateSolver("GLOP")
         cover = [lp.Constraint(r, lp.infinity()) for r in required]
-        once = {p.u: lp.Constraint(-lp.infinity(), 1.0) for p in self.pricing}
+        once = {u: lp.Constraint(-lp.infinity(), 1.0) for u in self.flyers}
         objective = lp.Objective()
         objective.SetMinimization()
         for row, penalty in zip(cover, self._penalties(name), strict=True):
@@ -287,16 +294,17 @@ class ColumnGeneration:
         proven: set[int] = set()
         found: list[Route] = []
         for effort in (QUICK_EFFORT, FULL_EFFORT):
-            for pricing in self.pricing:
-                if pricing.u in proven:
+            for u in self.flyers:
+                if u in proven:
                     continue
-                left = deadline - time.monotonic()
-                if left <= 0:
+                if time.monotonic() >= deadline:
                     return -math.inf, []
-                bound, routes, optimal = pricing.price(name, duals, once[pricing.u], effort, left)
-                least[pricing.u] = max(least.get(pricing.u, -math.inf), bound)
+                pricing = self.pricing(u)
+                left = deadline - time.monotonic()
+                bound, routes, optimal = pricing.price(name, duals, once[u], effort, left)
+                least[u] = max(least.get(u, -math.inf), bound)
                 if optimal:
-                    proven.add(pricing.u)
+                    proven.add(u)
                 found += routes
             if found:
                 break
