@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Iterable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
 from ortools.linear_solver import pywraplp
@@ -55,6 +56,9 @@ FULL_EFFORT = 30.0
 
 ROUTES_PER_SOLVE = 5
 """Columns a pricing solve adds at most: its best routes of negative reduced cost."""
+
+PRICING_THREADS = 2
+"""Pricing problems solved side by side (CP-SAT releases the GIL while it solves)."""
 
 MAX_ITERATIONS = 500
 """Master LP solves at most."""
@@ -293,21 +297,26 @@ class ColumnGeneration:
         least: dict[int, float] = {}  # a bound for every UAV, or no bound at all
         proven: set[int] = set()
         found: list[Route] = []
-        for effort in (QUICK_EFFORT, FULL_EFFORT):
-            for u in self.flyers:
-                if u in proven:
-                    continue
-                if time.monotonic() >= deadline:
-                    return -math.inf, []
-                pricing = self.pricing(u)
-                left = deadline - time.monotonic()
-                bound, routes, optimal = pricing.price(name, duals, once[u], effort, left)
-                least[u] = max(least.get(u, -math.inf), bound)
-                if optimal:
-                    proven.add(u)
-                found += routes
-            if found:
-                break
+
+        def solve(u: int, effort: float) -> tuple[float, list[Route], bool] | None:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return None
+            return self.pricing(u).price(name, duals, once[u], effort, left)
+
+        with ThreadPoolExecutor(PRICING_THREADS) as pool:
+            for effort in (QUICK_EFFORT, FULL_EFFORT):
+                todo = [u for u in self.flyers if u not in proven]
+                answers = list(pool.map(solve, todo, [effort] * len(todo)))
+                if any(answer is None for answer in answers):
+                    return -math.inf, []  # the deadline came before some UAV's bound
+                for u, (bound, routes, optimal) in zip(todo, answers, strict=True):
+                    least[u] = max(least.get(u, -math.inf), bound)
+                    if optimal:
+                        proven.add(u)
+                    found += routes
+                if found:
+                    break
         return base + sum(min(0.0, b) for b in least.values()), found
 
 
