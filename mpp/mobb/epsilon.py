@@ -292,7 +292,7 @@ EXTREME_SHARE = 0.1
 RELAXATION_SHARE = 0.25
 """Share of a bounded run's time kept for the routing and route relaxations after an
 unfinished enumeration (`_Search.relax`): the route relaxation's column generation
-takes 25-35 s at 18 tasks and 100-170 s at 25 (`docs/benchmarks.md`)."""
+takes about 16 s at 18 tasks and 93 s at 25 (`docs/benchmarks.md`)."""
 
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
