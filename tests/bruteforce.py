@@ -233,6 +233,18 @@ def load(name: str) -> Instance:
     return instance_from_dict(instance_dict(name))
 
 
+@cache
+def split_clusters() -> Instance:
+    """The hand mission's URAV twice and two TPs 30 NM either side of its meridian, 60 NM
+    north: one UAV flying both is the shortest plan, two in parallel the fastest."""
+    data = instance_dict("hand")
+    data["name"] = "split_clusters"
+    data["uavs"] = [{**data["uavs"][0], "id": uid} for uid in ("u1", "u2")]
+    data["tasks"] = [{"id": tid, "kind": "TP", "duration_h": 0.1, "geometry": _pt(lon, 41.0)}
+                     for tid, lon in (("east", -2.5), ("west", -3.5))]
+    return instance_from_dict(data)
+
+
 # ----------------------------------------------------------------------------- decisions
 
 @dataclass(frozen=True)

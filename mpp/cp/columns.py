@@ -65,16 +65,20 @@ MAX_ITERATIONS = 500
 
 
 class Route(NamedTuple):
-    """The tasks UAV ``u`` flies in a known plan, and what they cost it (`SUMMED`)."""
+    """The tasks UAV ``u`` flies in a known plan or a pricing solution, what they cost it
+    (`SUMMED`), and its return in CP time units (rounded up; a pricing route's may be
+    below its true return): a master under a makespan cap takes only the routes back by
+    then."""
 
     u: int
     tasks: frozenset[int]
     values: Mapping[str, float]
+    back: int
 
 
 def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
     """The routes of the feasible ``plans``, to start the master LP from."""
-    inst = mission.instance
+    inst, q = mission.instance, mission.time_unit_h
     routes = []
     for plan in plans:
         verdict = evaluate(inst, plan)
@@ -83,7 +87,8 @@ def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
         for uav_id, line in verdict.timelines.items():
             tasks = frozenset(inst.task_index[v.task] for v in line.visits)
             values = {name: getattr(line, name) for name in SUMMED}
-            routes.append(Route(inst.uav_index[uav_id], tasks, values))
+            routes.append(Route(inst.uav_index[uav_id], tasks, values,
+                                math.ceil(line.return_h / q)))
     return routes
 
 
@@ -114,8 +119,9 @@ class _Pricing:
         for arc in mission.arcs_of[u]:
             fastest[arc.i, arc.j] = min(fastest.get((arc.i, arc.j), math.inf), arc.hours)
         uav = inst.uavs[u]
-        horizon = 2 * mission.horizon
-        departure, back = m.new_int_var(0, horizon, ""), m.new_int_var(0, horizon, "")
+        horizon = self.horizon = 2 * mission.horizon
+        departure = m.new_int_var(0, horizon, "")
+        back = self.back = m.new_int_var(0, horizon, "")
         m.add(back - departure <= math.ceil(uav.autonomy_h * (1 + LIMIT_TOLERANCE) / q) + 2)
         circuit = [(DEPOT, DEPOT, ~fly)] + [(k + 1, k + 1, ~v) for k, v in enumerate(self.visit)]
         self.legs: dict[tuple[int, int], cp_model.IntVar] = {}
@@ -163,50 +169,56 @@ class _Pricing:
         return terms
 
     def price(self, name: str, duals: Sequence[float], once: float, effort: float,
-              seconds: float) -> tuple[float, list[Route], bool]:
-        """A lower bound on the least cost of u's routes less their tasks' ``duals``, the
-        routes of negative reduced cost (less ``once``, the dual of u's one route too) the
-        search met (best last, at most `ROUTES_PER_SOLVE`), and whether
-        the bound is proven to be the least."""
+              seconds: float, back_by: int | None = None) -> tuple[float, list[Route], bool]:
+        """A lower bound on the least cost of u's routes (back by ``back_by`` CP time
+        units, if given) less their tasks' ``duals``, the routes of negative reduced cost
+        (less ``once``, the dual of u's one route too) the search met (best last, at most
+        `ROUTES_PER_SOLVE`), and whether the bound is proven to be the least."""
         terms = [(math.floor(COST_SCALE * value), lit) for value, lit in self._terms(name, duals)]
         self.model.minimize(sum(c * lit for c, lit in terms))
+        latest = self.horizon if back_by is None else max(0, min(self.horizon, back_by))
+        self.model.proto.variables[self.back.index].domain[1] = latest
         params = self.solver.parameters
         params.max_deterministic_time = effort
         params.max_time_in_seconds = max(0.01, seconds)
         costs = self._terms(name)
-        met = _Routes(self, costs, duals, once)
+        met = _Routes(self, costs, duals, once, effort <= QUICK_EFFORT)
         status = self.solver.solve(self.model, met)
         trivial = sum(min(0, c) for c, _ in terms)  # every task of negative cost, no leg
         if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             return trivial / COST_SCALE, [], False
         bound = min(0.0, max(trivial, self.solver.best_objective_bound) / COST_SCALE)
-        return bound, [Route(self.u, tasks, {name: value})
-                       for tasks, value in met.routes[-ROUTES_PER_SOLVE:]], (
+        return bound, [Route(self.u, tasks, {name: value}, back)
+                       for tasks, value, back in met.routes[-ROUTES_PER_SOLVE:]], (
             status == cp_model.OPTIMAL)
 
 
 class _Routes(cp_model.CpSolverSolutionCallback):
     """The routes of negative reduced cost among a pricing search's solutions (a
-    floored cost may be negative where the route's own is not: those are left out)."""
+    floored cost may be negative where the route's own is not: those are left out); a
+    ``quick`` search stops at `ROUTES_PER_SOLVE` of them."""
 
     def __init__(self, pricing: _Pricing, costs: list, duals: Sequence[float],
-                 once: float) -> None:
+                 once: float, quick: bool) -> None:
         super().__init__()
         self.pricing, self.costs, self.duals, self.once = pricing, costs, duals, once
-        self.routes: list[tuple[frozenset[int], float]] = []
+        self.quick = quick
+        self.routes: list[tuple[frozenset[int], float, int]] = []
 
     def on_solution_callback(self) -> None:
         tasks = frozenset(t for t, v in zip(self.pricing.tasks, self.pricing.visit, strict=True)
                           if self.boolean_value(v))
         value = sum(c for c, lit in self.costs if self.boolean_value(lit))
         if value - sum(self.duals[t] for t in tasks) - self.once < -1e-6 * max(1.0, value):
-            self.routes.append((tasks, value))
+            self.routes.append((tasks, value, self.value(self.pricing.back)))
+            if self.quick and len(self.routes) >= ROUTES_PER_SOLVE:
+                self.stop_search()  # columns enough: the bound comes when none are left
 
 
 class ColumnGeneration:
     """The route relaxation of one mission; its pricing problems are built when first
-    needed (within the deadline: at 100 tasks each takes a while) and kept across
-    objectives."""
+    needed (within the deadline: at 100 tasks each takes a while), and they and the
+    routes found are kept across calls."""
 
     def __init__(self, relaxation: RoutingLP, routes: Sequence[Route] = ()) -> None:
         self.relaxation = relaxation
@@ -221,12 +233,17 @@ class ColumnGeneration:
             self._pricing[u] = _Pricing(self.relaxation, u)
         return self._pricing[u]
 
-    def bound(self, name: str, time_limit: float = math.inf, floor: float = 0.0) -> float:
-        """A lower bound on ``name`` (one of `SUMMED`) over every plan, the best
+    def bound(self, name: str, time_limit: float = math.inf, floor: float = 0.0,
+              makespan: float | None = None) -> float:
+        """A lower bound on ``name`` (one of `SUMMED`) over every plan (of makespan at
+        most ``makespan`` hours, if given: every route back by then), the best
         Lagrangian bound of the iterations until the master LP's optimum is proven,
         `MAX_ITERATIONS` or ``time_limit`` seconds; at least ``floor`` (a known bound)."""
         deadline = time.monotonic() + time_limit
-        inst = self.relaxation.mission.instance
+        mission = self.relaxation.mission
+        # a plan's return r maps to the pricing's ceil(r / q): one unit more for rounding
+        back_by = None if makespan is None else math.ceil(makespan / mission.time_unit_h) + 1
+        inst = mission.instance
         required = [task.uavs_required for task in inst.tasks]
         lp = pywraplp.Solver.CreateSolver("GLOP")
         cover = [lp.Constraint(r, lp.infinity()) for r in required]
@@ -256,7 +273,8 @@ class ColumnGeneration:
             return True
 
         for route in self.routes:
-            if route.tasks and name in route.values and route.u in once:
+            if route.tasks and name in route.values and route.u in once and (
+                    back_by is None or route.back <= back_by):
                 add(route)
         best = floor
         for _ in range(MAX_ITERATIONS):
@@ -265,8 +283,10 @@ class ColumnGeneration:
             master = objective.Value()
             duals = [max(0.0, row.dual_value()) for row in cover]
             bound, found = self._price(name, duals, {u: row.dual_value()
-                                                     for u, row in once.items()}, deadline)
+                                                     for u, row in once.items()},
+                                       deadline, back_by)
             best = max(best, bound * (1 - BOUND_DERATE))
+            self.routes += found
             changed = [add(route) for route in found]  # all added, not just the first
             if not any(changed) or bound >= master - 1e-7 * abs(master):
                 break
@@ -288,10 +308,11 @@ class ColumnGeneration:
         return [1.0 + 2.0 * value for value in dearest]
 
     def _price(self, name: str, duals: list[float], once: dict[int, float],
-               deadline: float) -> tuple[float, list]:
+               deadline: float, back_by: int | None) -> tuple[float, list]:
         """The Lagrangian bound of ``duals`` (the tasks') and the routes of negative
-        reduced cost (``once``: the duals of the UAVs' one route each):
-        quick solves first, full ones if these found none and did not all prove."""
+        reduced cost (``once``: the duals of the UAVs' one route each; every route back
+        by ``back_by``): quick solves first, full ones if these found none and did not
+        all prove."""
         required = self.relaxation.mission.instance.tasks
         base = sum(d * task.uavs_required for d, task in zip(duals, required, strict=True))
         least: dict[int, float] = {}  # a bound for every UAV, or no bound at all
@@ -302,7 +323,7 @@ class ColumnGeneration:
             left = deadline - time.monotonic()
             if left <= 0:
                 return None
-            return self.pricing(u).price(name, duals, once[u], effort, left)
+            return self.pricing(u).price(name, duals, once[u], effort, left, back_by)
 
         with ThreadPoolExecutor(PRICING_THREADS) as pool:
             for effort in (QUICK_EFFORT, FULL_EFFORT):
@@ -320,21 +341,44 @@ class ColumnGeneration:
         return base + sum(min(0.0, b) for b in least.values()), found
 
 
+class Relaxations:
+    """The routing and route relaxations of one mission, the route relaxation started
+    from the routes of ``plans``; what they found is kept across calls."""
+
+    def __init__(self, mission: MissionModel, plans: Iterable[Plan] = ()) -> None:
+        self.flows = RoutingLP(mission)
+        self.columns = ColumnGeneration(self.flows, plan_routes(mission, plans))
+        self.least: dict[str, float] = {}
+        """The bound `bounds` reached on each summed objective over every plan."""
+
+    def bounds(self, objectives: Sequence[str], time_limit: float = math.inf
+               ) -> dict[str, float]:
+        """For each summed objective among ``objectives``: the routing relaxation's
+        bound, raised by the route relaxation's; within ``time_limit`` seconds in all,
+        shared evenly by the objectives."""
+        names = [n for n in objectives if n in SUMMED]
+        if not names or not self.flows.mission.x:
+            return {}
+        deadline = time.monotonic() + time_limit
+        for k, name in enumerate(names):
+            share = max(0.0, deadline - time.monotonic()) / (len(names) - k)
+            began = time.monotonic()
+            low = self.flows.bound(name, share)
+            self.least[name] = self.columns.bound(name, share - (time.monotonic() - began),
+                                                  floor=low)
+        return {name: self.least[name] for name in names}
+
+    def bound_by_makespan(self, name: str, makespan: float,
+                          time_limit: float = math.inf) -> float:
+        """The route relaxation's bound on summed objective ``name`` over the plans of
+        makespan at most ``makespan`` hours, at least `bounds`' over every plan."""
+        if not self.flows.mission.x:
+            return 0.0
+        return self.columns.bound(name, time_limit, floor=self.least.get(name, 0.0),
+                                  makespan=makespan)
+
+
 def relaxation_bounds(mission: MissionModel, objectives: Sequence[str],
                       time_limit: float = math.inf, plans: Iterable[Plan] = ()) -> dict[str, float]:
-    """For each summed objective among ``objectives``: the routing relaxation's bound,
-    raised by the route relaxation's, starting from the routes of ``plans``; within
-    ``time_limit`` seconds in all, shared evenly by the objectives."""
-    names = [n for n in objectives if n in SUMMED]
-    if not names or not mission.x:
-        return {}
-    deadline = time.monotonic() + time_limit
-    flows = RoutingLP(mission)
-    columns = ColumnGeneration(flows, plan_routes(mission, plans))
-    bounds = {}
-    for k, name in enumerate(names):
-        share = max(0.0, deadline - time.monotonic()) / (len(names) - k)
-        began = time.monotonic()
-        low = flows.bound(name, share)
-        bounds[name] = columns.bound(name, share - (time.monotonic() - began), floor=low)
-    return bounds
+    """`Relaxations.bounds` of a mission, started from the routes of ``plans``."""
+    return Relaxations(mission, plans).bounds(objectives, time_limit)

@@ -29,15 +29,15 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 
-from mpp.cp.columns import relaxation_bounds
-from mpp.cp.floors import floors
+from mpp.cp.columns import Relaxations
+from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
-from mpp.front import Front
-from mpp.mobb.region import INF, LowerBoundSet, certified_gap, inside, split
+from mpp.front import Front, nondominated
+from mpp.mobb.region import INF, LowerBoundSet, cap_to_lift, certified_gap, inside, split
 from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 TIE_TOLERANCE = 1e-4
@@ -254,21 +254,48 @@ class _Search:
         self.proven = False
 
     def relax(self, deadline: float | None) -> None:
-        """Raise the ideal point of summed objectives to the routing and route
-        relaxations' bounds (`mpp.cp.columns`, its columns started from the plans found
-        and hinted), computed until ``deadline``: for a front cut short, where no
-        sub-solve proved the ideal."""
-        left = math.inf if deadline is None else max(0.0, deadline - time.monotonic())
+        """For a front cut short, where no sub-solve proved the ideal: raise the ideal
+        point of summed objectives to the routing and route relaxations' bounds
+        (`mpp.cp.columns`, its columns started from the plans found and hinted), then,
+        for (summed, makespan) fronts, add the route relaxation's statements under
+        makespan caps (`lift_by_makespan`); until ``deadline``."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
-        bounds = relaxation_bounds(self.solver.mission, self.objectives, left, plans)
+        relaxations = Relaxations(self.solver.mission, plans)
+        bounds = relaxations.bounds(self.objectives, _left(deadline))
         for i, name in enumerate(self.objectives):
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
+        if self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",):
+            self.lift_by_makespan(relaxations, deadline)
+
+    def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
+        """Statements "every plan of makespan at most b has f1 >= LB" from the route
+        relaxation, one cap b at a time where it is expected to lower the certified gap
+        of the points found and hinted most (`cap_to_lift`), each cap once, until none
+        is left or ``deadline``. The sweep's statements there are CP-SAT's bounds of
+        sub-solves cut short, far weaker at 18 tasks and more."""
+        known = [tuple(values[n] for n in self.objectives)
+                 for values in [r.objectives for r in self.found.values()]
+                 + [values for values, _ in self._hint_values]]
+        front = [known[k] for k in nondominated(known)]
+        tried: set[float] = set()
+        while _left(deadline) > 0:
+            cap = cap_to_lift(front, self.lower_bound_set().corners, CAP_STEP, tried)
+            if cap is None:
+                return
+            tried.add(cap)
+            first = relaxations.bound_by_makespan(self.objectives[0], cap, _left(deadline))
+            self.statements.append(((None, cap), first))
 
     def lower_bound_set(self) -> LowerBoundSet:
         lower = LowerBoundSet(self.ideal)
         for bounds, first in self.statements:
             lower.cut(bounds, first)
         return lower
+
+
+def _left(deadline: float | None) -> float:
+    """Seconds until ``deadline`` (none: no end)."""
+    return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
 
 
 def settled(result: Result) -> bool:
@@ -285,6 +312,12 @@ def _below(value: int) -> int:
     1e-3 tolerance, and the loop does not walk a near-continuum of such points."""
     return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
+
+CAP_STEP = 1e-3
+"""How far below a point's makespan (relative) `_Search.lift_by_makespan` caps it: the
+route relaxation rounds each leg's time down, so a cap within a few CP units of a plan's
+makespan does not exclude it; the corner the cap leaves by the point costs the
+certified gap at most this much."""
 
 EXTREME_SHARE = 0.1
 """Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""

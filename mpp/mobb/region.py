@@ -90,6 +90,34 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
     return None if value == float("inf") else value
 
 
+def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
+                step: float, tried: Iterable[float] = ()) -> float | None:
+    """Two objectives: the cap b on f2, other than those ``tried``, for which a statement
+    "every plan with f2 <= b has f1 >= LB" is expected to lower the certified gap the
+    most, or None when no cap is left that could lift the corner that sets it.
+
+    The cap lies ``step`` (relative) below a point's f2, above that corner's. LB is predicted
+    as the least f1 of the front's points under the cap, less the relative gap between
+    the front's least f1 and the corners' (the relaxation is expected to be about as far
+    below each part of the front as below its end); the corner splits into (LB, its f2)
+    and (its f1, b), and the cap whose worse part is nearest the front is chosen."""
+    if not front or not corners:
+        return None
+    worst = max(corners, key=lambda c: min(_excess(p, c) for p in front))
+    least_f1, least_corner = min(p[0] for p in front), min(c[0] for c in corners)
+    shortfall = max(0.0, least_f1 / least_corner - 1) if least_corner > 0 else 0.0
+
+    def expected(cap: float) -> float:
+        under = [p[0] for p in front if p[1] <= cap]
+        lifted = max(worst[0], min(under, default=worst[0]) / (1 + shortfall))
+        return max(min(_excess(p, c) for p in front)
+                   for c in ((lifted, worst[1]), (worst[0], cap)))
+
+    caps = sorted({p[1] * (1 - step) for p in front if p[1] * (1 - step) > worst[1]}
+                  - set(tried))
+    return min(caps, key=expected, default=None)
+
+
 def point_bound(point: Sequence[float], corners: Sequence[Sequence[float]]) -> float:
     """The least first objective a plan can have while no worse than ``point`` in the
     others (the proven lower bound behind that point)."""

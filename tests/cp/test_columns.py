@@ -7,13 +7,13 @@ from __future__ import annotations
 import random
 
 import pytest
-from bruteforce import INSTANCES, brute_force, brute_force_named, load
+from bruteforce import INSTANCES, brute_force, brute_force_named, load, split_clusters
 from random_missions import brute, small_mission
 from test_relaxation import _two_clusters
 
 import mpp.cp.columns as columns
 import mpp.cp.relaxation as relaxation
-from mpp.cp.columns import ColumnGeneration, plan_routes, relaxation_bounds
+from mpp.cp.columns import ColumnGeneration, Relaxations, plan_routes, relaxation_bounds
 from mpp.cp.floors import SUMMED
 from mpp.cp.model import MissionModel
 from mpp.cp.relaxation import RoutingLP, routing_bounds
@@ -105,3 +105,32 @@ def test_plan_routes_are_the_plans_sorties_at_their_values():
         assert route.tasks == {instance.task_index[t] for t in plan.uavs[uav_id].sequence}
     total = sum(r.values["distance_nm"] for r in routes)
     assert total == pytest.approx(evaluate(instance, plan).objectives["distance_nm"], rel=1e-9)
+
+
+@pytest.mark.parametrize("seed", SEEDS[:8])
+def test_bounds_under_a_makespan_cap_are_at_most_every_plan_under_it(seed):
+    """Capped at each makespan the brute force reaches (the edge of the cap included),
+    no plan of at most that makespan is below the route bound of distance."""
+    _, instance, decision_sets = small_mission(random.Random(seed), 800)
+    found = brute(instance, decision_sets)
+    relaxations = Relaxations(MissionModel(instance))
+    relaxations.bounds(["distance_nm"])
+    d, m = OBJECTIVES.index("distance_nm"), OBJECTIVES.index("makespan_h")
+    for cap in sorted({vector[m] for vector in found.vectors}):
+        bound = relaxations.bound_by_makespan("distance_nm", cap)
+        least = min(vector[d] for vector in found.vectors if vector[m] <= cap)
+        assert _below(bound, least), (cap, bound, least)
+
+
+def test_a_makespan_cap_lifts_the_bound_past_the_faster_plans():
+    """One UAV flying both tasks (the shortest plan) takes longer than two splitting them
+    (`bruteforce.split_clusters`), so capped at the fastest plan's makespan the bound
+    rises above the shortest plan, and stays at most the fastest plan."""
+    instance = split_clusters()
+    vectors = brute(instance).vectors
+    d, m = OBJECTIVES.index("distance_nm"), OBJECTIVES.index("makespan_h")
+    shortest, fastest = min(vectors, key=lambda v: v[d]), min(vectors, key=lambda v: v[m])
+    assert fastest[m] < shortest[m] - 0.1 and shortest[d] < fastest[d] - 50
+    bound = Relaxations(MissionModel(instance)).bound_by_makespan("distance_nm", fastest[m])
+    assert shortest[d] + 50 < bound
+    assert _below(bound, fastest[d])

@@ -3,9 +3,10 @@
 from pathlib import Path
 
 import pytest
-from bruteforce import TimingLP, beats, decisions, load, no_worse, pareto, trade_off
+from bruteforce import TimingLP, beats, decisions, load, no_worse, pareto, split_clusters, trade_off
 
 import mpp
+import mpp.mobb.epsilon as epsilon
 from mpp.evaluate import evaluate
 from mpp.mobb import exact_front
 
@@ -126,6 +127,25 @@ def test_certified_gap_bounds_the_distance_to_the_brute_force_front(name, object
     assert certified_unproven, "some cut-short run certifies a finite gap"
 
 
+def test_makespan_caps_certify_a_front_cut_after_its_two_ends(monkeypatch):
+    """`bruteforce.split_clusters`: cut after the two extreme solves, the sweep has proved
+    nothing between the shortest and the fastest plan, so without caps the ideal corner
+    leaves a 41 % gap; the route relaxation capped just below the shortest plan's
+    makespan proves every faster plan as long as the fastest, and the gap left is the
+    cap's step. Every brute-force point lies within it."""
+    instance = split_clusters()
+    objectives = ("distance_nm", "makespan_h")
+    cut = exact_front(instance, objectives, max_subsolves=2)
+    assert not cut.exact and len(cut) == 2
+    assert cut.stats["gap"] <= epsilon.CAP_STEP * 1.01
+    for b in brute_front(instance, objectives):
+        assert any(all(e <= v * (1 + cut.stats["gap"]) + 1e-9 for e, v in zip(p, b, strict=True))
+                   for p in cut.points)
+    monkeypatch.setattr(epsilon._Search, "lift_by_makespan", lambda *args: None)
+    uncapped = exact_front(instance, objectives, max_subsolves=2)
+    assert uncapped.stats["gap"] > 0.4
+
+
 def test_ranges_on_an_executor_give_the_serial_front():
     """Split into ranges of makespan solved side by side, instance 4a's (fuel, makespan)
     front (6 points) is the serial one, point for point, and proven; its lower bounds
@@ -145,17 +165,25 @@ def test_ranges_on_an_executor_give_the_serial_front():
 def test_later_stages_cut_short_still_give_the_brute_force_front(monkeypatch):
     """With every stage after the first cut at once (0.01 s), each sub-solve
     still proves its least f1, which is all the enumeration needs: the fronts are the
-    brute force's, proven, at the price of more sub-solves (the dominated plans left by
-    the cut stages are found again below them, and the cap doubles each time)."""
+    brute force's, proven (the dominated plans left by the cut stages are found again
+    below them, and the cap doubles each time). Whether a stage is cut within 0.01 s
+    depends on the machine; mixed_loiter's 3-objective front cuts several on any."""
     import mpp.cp.solve
-    import mpp.mobb.epsilon
 
-    extra = 0
+    cuts = 0
+    solve = epsilon._Search.solve
+
+    def counted(search, order, bounds):
+        nonlocal cuts
+        result = solve(search, order, bounds)
+        cuts += result.plan is not None and 1 <= result.proven_stages <= len(order)
+        return result
+
     for name, objectives in (CASES[0], CASES[6], CASES[7]):  # 2 and 3 objectives; a trade-off
         instance = load(name)
-        full = exact_front(instance, objectives)
         monkeypatch.setattr(mpp.cp.solve, "MIN_STAGE_SECONDS", 0.0)
-        monkeypatch.setattr(mpp.mobb.epsilon, "STAGE_EFFORT", 1e-6)
+        monkeypatch.setattr(epsilon, "STAGE_EFFORT", 1e-6)
+        monkeypatch.setattr(epsilon._Search, "solve", counted)
         cut = exact_front(instance, objectives)
         monkeypatch.undo()
         assert cut.exact
@@ -166,8 +194,7 @@ def test_later_stages_cut_short_still_give_the_brute_force_front(monkeypatch):
             assert not any(beats(b, e) for b in brute), (name, e)
         for point, plan in zip(cut.points, cut.plans, strict=True):
             assert point == tuple(evaluate(instance, plan).objectives[n] for n in objectives)
-        extra += cut.stats["subsolves"] - full.stats["subsolves"]
-    assert extra > 0, "the cut stages left dominated plans to find again"
+    assert cuts, "some later stage was cut"
 
 
 def test_a_cut_plan_is_dropped_whichever_of_two_comes_first(monkeypatch):

@@ -2,10 +2,19 @@
 
 import itertools
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mpp.mobb.region import INF, LowerBoundSet, certified_gap, inside, point_bound, split
+from mpp.mobb.region import (
+    INF,
+    LowerBoundSet,
+    cap_to_lift,
+    certified_gap,
+    inside,
+    point_bound,
+    split,
+)
 
 points3 = st.lists(st.tuples(*[st.integers(0, 6)] * 3), min_size=1, max_size=8)
 points2 = st.lists(st.tuples(*[st.integers(0, 9)] * 2), min_size=1, max_size=8)
@@ -81,3 +90,14 @@ def test_point_bound_by_hand():
     assert point_bound((13, 3), [(10, 4), (12, 2)]) == 12
     assert point_bound((13, 5), [(10, 4), (12, 2)]) == 10
     assert point_bound((9, 5), [(10, 4)]) == 9  # the point itself is a plan
+
+
+def test_cap_to_lift_balances_the_two_corners_a_cap_leaves():
+    """Front (100, 10), (120, 5) against the corner (90, 4): the gap is 1/3, set by
+    (120, 5). The front's end is 1/9 above the corners, so capped just below 10 the
+    bound is expected at 120 / (10/9) = 108: corners (108, 4) and (90, 9.99), gaps 1/4
+    and 1/9. Capped just below 5 nothing is expected under the cap: 1/3 stays. The first
+    cap is chosen; no cap lies above a corner at the front's largest makespan."""
+    assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3) == pytest.approx(9.99)
+    assert cap_to_lift([(100, 10)], [(90, 10)], 1e-3) is None
+    assert cap_to_lift([], [(90, 4)], 1e-3) is None
