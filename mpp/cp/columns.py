@@ -61,6 +61,9 @@ PRICING_THREADS = 2
 """Pricing problems solved side by side (CP-SAT releases the GIL while it solves)."""
 
 MAX_ITERATIONS = 500
+
+COVER_SECONDS = 2.0
+"""CP-SAT's time for `ColumnGeneration.cover`, the integer choice among the routes."""
 """Master LP solves at most."""
 
 
@@ -291,6 +294,44 @@ class ColumnGeneration:
             if not any(changed) or bound >= master - 1e-7 * abs(master):
                 break
         return best
+
+    def cover(self, name: str, makespan: float | None = None,
+              cuts: Sequence[Mapping[tuple[int, int], bool]] = (),
+              time_limit: float = COVER_SECONDS) -> dict[int, frozenset[int]] | None:
+        """The cheapest choice in ``name`` among the routes found so far (back by
+        ``makespan`` hours, if given) that flies each task by exactly its
+        ``uavs_required`` UAVs, one route a UAV at most, and meets none of ``cuts`` in
+        full (each a set of (task, UAV) pairs, flown or not): UAV -> its tasks, or None
+        if CP-SAT finds none within ``time_limit`` seconds."""
+        mission = self.relaxation.mission
+        back_by = None if makespan is None else math.ceil(makespan / mission.time_unit_h) + 1
+        cheapest: dict[tuple[int, frozenset[int]], float] = {}
+        for r in self.routes:
+            if r.tasks and name in r.values and (back_by is None or r.back <= back_by):
+                key = (r.u, r.tasks)
+                cheapest[key] = min(cheapest.get(key, math.inf), r.values[name])
+        model = cp_model.CpModel()
+        pick = {key: model.new_bool_var("") for key in cheapest}
+
+        def flies(t: int, u: int) -> cp_model.LinearExprT:
+            return sum(v for (w, tasks), v in pick.items() if w == u and t in tasks)
+
+        for t, task in enumerate(mission.instance.tasks):
+            model.add(sum(v for (_, tasks), v in pick.items() if t in tasks)
+                      == task.uavs_required)
+        for u in self.flyers:
+            model.add(sum(v for (w, _), v in pick.items() if w == u) <= 1)
+        for cut in cuts:
+            model.add(sum(flies(t, u) if on else 1 - flies(t, u)
+                          for (t, u), on in cut.items()) <= len(cut) - 1)
+        model.minimize(sum(math.floor(COST_SCALE * cheapest[key]) * v
+                           for key, v in pick.items()))
+        solver = cp_model.CpSolver()
+        solver.parameters.max_time_in_seconds = max(0.01, time_limit)
+        solver.parameters.num_workers = PRICING_THREADS
+        if solver.solve(model) not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            return None
+        return {u: tasks for (u, tasks), v in pick.items() if solver.boolean_value(v)}
 
     def _penalties(self, name: str) -> list[float]:
         """Each task's slack cost in the master: twice its dearest sortie alone (any

@@ -14,6 +14,7 @@ ordering of identical vehicles in routing models.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import replace
 
 from mpp.model import FrozenMap, Instance, Plan, Uav
@@ -27,23 +28,28 @@ def interchangeable(instance: Instance) -> list[tuple[int, ...]]:
     return [tuple(members) for members in classes.values() if len(members) > 1]
 
 
+def relabelling(instance: Instance, first_task: Mapping[int, float]) -> dict[int, int]:
+    """UAV index -> the index it takes in the order `MissionModel` requires, given the
+    flying UAVs' ``first_task`` (least task index); only the UAVs that move."""
+    moves: dict[int, int] = {}
+    for members in interchangeable(instance):
+        ordered = sorted(members, key=lambda u: (first_task.get(u, math.inf), u))
+        moves.update({old: new for old, new in zip(ordered, members, strict=True) if old != new})
+    return moves
+
+
 def canonical(instance: Instance, plan: Plan) -> Plan:
     """``plan`` with each class's UAVs relabelled so that their first tasks come in the
     order `MissionModel` requires (the same plan if they already do); its objectives are
     the same."""
     index = instance.task_index
 
-    def first_task(uid: str) -> float:
-        up = plan.uavs.get(uid)
-        return min((index[t] for t in up.sequence), default=math.inf) if up else math.inf
-
-    rename: dict[str, str] = {}
-    for members in interchangeable(instance):
-        ids = [instance.uavs[u].id for u in members]
-        ordered = sorted(ids, key=lambda uid: (first_task(uid), ids.index(uid)))
-        rename.update({old: new for old, new in zip(ordered, ids, strict=True) if old != new})
-    if not rename:
+    first_task = {instance.uav_index[uid]: min(index[t] for t in up.sequence)
+                  for uid, up in plan.uavs.items() if up.sequence}
+    moves = relabelling(instance, first_task)
+    if not moves:
         return plan
+    rename = {instance.uavs[old].id: instance.uavs[new].id for old, new in moves.items()}
     uavs = FrozenMap({rename.get(uid, uid): up for uid, up in plan.uavs.items()})
     tasks = FrozenMap({tid: replace(tp, uavs=FrozenMap({rename.get(uid, uid): a
                                                         for uid, a in tp.uavs.items()}))

@@ -30,6 +30,7 @@ from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Relaxations
+from mpp.cp.covers import route_plan
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
@@ -256,16 +257,35 @@ class _Search:
     def relax(self, deadline: float | None) -> None:
         """For a front cut short, where no sub-solve proved the ideal: raise the ideal
         point of summed objectives to the routing and route relaxations' bounds
-        (`mpp.cp.columns`, its columns started from the plans found and hinted), then,
-        for (summed, makespan) fronts, add the route relaxation's statements under
-        makespan caps (`lift_by_makespan`); until ``deadline``."""
+        (`mpp.cp.columns`, its columns started from the plans found and hinted) and
+        fly the routes' best choice (`route_plan`); then, for (summed, makespan)
+        fronts, add the route relaxation's statements under makespan caps
+        (`lift_by_makespan`); until ``deadline``."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         bounds = relaxations.bounds(self.objectives, _left(deadline))
         for i, name in enumerate(self.objectives):
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
+        if self.objectives[0] in SUMMED:
+            self.fly_routes(relaxations, {}, deadline)
         if self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",):
             self.lift_by_makespan(relaxations, deadline)
+
+    def fly_routes(self, relaxations: Relaxations, bounds: dict[str, int],
+                   deadline: float | None) -> tuple[float, ...] | None:
+        """Keep the plan that flies the route relaxation's best integer choice of routes
+        under CP ``bounds`` (`route_plan`, at most `PLAN_SECONDS`), if there is a new
+        one, and return its point: at 18 tasks and more it is often shorter than the
+        sweep's and the heuristic's."""
+        until = time.monotonic() + min(PLAN_SECONDS, _left(deadline))
+        result = route_plan(self.solver, relaxations.columns, self.objectives, bounds,
+                            until, self.workers)
+        if result is None or (key := self.key(result)) in self.found:
+            return None
+        self.found[key] = result
+        if self.on_point is not None:
+            self.on_point(result)
+        return tuple(result.objectives[n] for n in self.objectives)
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route
@@ -285,6 +305,10 @@ class _Search:
             tried.add(cap)
             first = relaxations.bound_by_makespan(self.objectives[0], cap, _left(deadline))
             self.statements.append(((None, cap), first))
+            mm = self.solver.mission  # a plan's CP makespan is up to the resolution above it
+            units = mm.to_units("makespan_h", cap) + mm.resolution_units("makespan_h")
+            if (point := self.fly_routes(relaxations, {"makespan_h": units}, deadline)):
+                front.append(point)
 
     def lower_bound_set(self) -> LowerBoundSet:
         lower = LowerBoundSet(self.ideal)
@@ -318,6 +342,9 @@ CAP_STEP = 1e-3
 route relaxation rounds each leg's time down, so a cap within a few CP units of a plan's
 makespan does not exclude it; the corner the cap leaves by the point costs the
 certified gap at most this much."""
+
+PLAN_SECONDS = 10.0
+"""The most time `_Search.fly_routes` spends on one plan from the route relaxation."""
 
 EXTREME_SHARE = 0.1
 """Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""

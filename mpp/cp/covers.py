@@ -1,0 +1,80 @@
+"""Plans from the route relaxation's columns: the cheapest integer choice of routes,
+each UAV's tasks then fixed and the rest (order, timing, profiles, sensors, GCSs) left
+to CP-SAT. A choice no plan can fly (the routes leave out the rules across UAVs) gives
+CP-SAT's infeasible core over the fixed pairs, which is cut from the next choice: a
+logic-based Benders loop (Hooker and Ottosson 2003, "Logic-based Benders
+decomposition", Mathematical Programming 96).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping, Sequence
+
+from ortools.sat.python import cp_model
+
+from mpp.cp.columns import ColumnGeneration
+from mpp.cp.solve import Result, Solver, configure
+from mpp.cp.symmetry import relabelling
+
+MAX_CHOICES = 30
+"""Choices of routes tried at most."""
+
+CORE_SECONDS = 2.0
+"""CP-SAT's time (one worker) to find the infeasible core of a choice."""
+
+Pair = tuple[int, int]
+"""(task, UAV)."""
+
+
+def route_plan(solver: Solver, columns: ColumnGeneration, objectives: Sequence[str],
+               bounds: Mapping[str, int], deadline: float, workers: int | None = None
+               ) -> Result | None:
+    """The lexicographic best plan for ``objectives`` under CP ``bounds`` whose UAVs
+    fly the tasks of the cheapest choice of ``columns``' routes in ``objectives[0]``
+    (back by the makespan bound, if any) that some plan can fly; None if none is found
+    by ``deadline``."""
+    mm = solver.mission
+    makespan = bounds["makespan_h"] * mm.unit["makespan_h"] if "makespan_h" in bounds else None
+    cuts: list[dict[Pair, bool]] = []
+    for _ in range(MAX_CHOICES):
+        left = deadline - time.monotonic()
+        if left <= 0:
+            return None
+        cover = columns.cover(objectives[0], makespan, cuts, left)
+        if cover is None:
+            return None
+        if mm.symmetry_breaking:  # the model's order among interchangeable UAVs
+            moves = relabelling(mm.instance, {u: min(tasks) for u, tasks in cover.items()})
+            cover = {moves.get(u, u): tasks for u, tasks in cover.items()}
+        flown = {(t, u) for u, tasks in cover.items() for t in tasks}
+        fixed = {pair: (lit if pair in flown else ~lit) for pair, lit in mm.x.items()}
+        result = solver.solve(objectives, bounds, workers=workers,
+                              time_limit=max(0.01, deadline - time.monotonic()),
+                              assumptions=list(fixed.values()))
+        if result.plan is not None:
+            return result
+        core = _core(solver, bounds, fixed, deadline)
+        if not core:
+            return None
+        cuts.append({pair: pair in flown for pair in core})
+    return None
+
+
+def _core(solver: Solver, bounds: Mapping[str, int], fixed: Mapping[Pair, cp_model.IntVar],
+          deadline: float) -> list[Pair]:
+    """The fixed pairs of an infeasible core of the mission under ``bounds`` ([] when
+    none is proven within `CORE_SECONDS`)."""
+    mm = solver.mission
+    check = mm.model.clone()
+    for name, limit in bounds.items():
+        check.add(mm.objective[name] <= limit)
+    check.add_assumptions(list(fixed.values()))
+    cp = cp_model.CpSolver()
+    configure(cp, 1, min(CORE_SECONDS, max(0.01, deadline - time.monotonic())))
+    cp.parameters.cp_model_presolve = False  # a proof in presolve names no core
+    if cp.solve(check) != cp_model.INFEASIBLE:
+        return []
+    pair_of = {lit.index: pair for pair, lit in fixed.items()}
+    variables = (i if i >= 0 else -i - 1 for i in cp.sufficient_assumptions_for_infeasibility())
+    return [pair_of[v] for v in variables if v in pair_of]

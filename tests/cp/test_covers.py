@@ -1,0 +1,74 @@
+"""Plans from the route relaxation's columns (`mpp.cp.covers`): feasible, within their
+bounds, never better than the brute force, and the best plan where the routes are
+the plans."""
+
+from __future__ import annotations
+
+import random
+import time
+
+import pytest
+from bruteforce import split_clusters
+from random_missions import brute, small_mission
+
+from mpp.cp.columns import Relaxations
+from mpp.cp.covers import route_plan
+from mpp.cp.solve import Solver
+from mpp.evaluate import evaluate
+from mpp.model import OBJECTIVES
+
+OBJECTIVES_2 = ("distance_nm", "makespan_h")
+D, M = OBJECTIVES.index("distance_nm"), OBJECTIVES.index("makespan_h")
+
+
+def _plan(solver: Solver, relaxations: Relaxations, makespan: float | None = None):
+    mm = solver.mission
+    bounds = {} if makespan is None else {
+        "makespan_h": mm.to_units("makespan_h", makespan) + mm.resolution_units("makespan_h")}
+    return route_plan(solver, relaxations.columns, OBJECTIVES_2, bounds, time.monotonic() + 60)
+
+
+def test_the_routes_choice_is_the_shortest_plan_and_under_a_cap_the_fastest():
+    """`bruteforce.split_clusters`: the route relaxation is exact there, so its best
+    choice flies both tasks with one UAV (the shortest plan), and under the fastest
+    plan's makespan with two (the fastest plan)."""
+    instance = split_clusters()
+    vectors = brute(instance).vectors
+    shortest, fastest = min(vectors, key=lambda v: v[D]), min(vectors, key=lambda v: v[M])
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    relaxations.bounds(["distance_nm"])
+    result = _plan(solver, relaxations)
+    assert result.objectives["distance_nm"] == pytest.approx(shortest[D], rel=1e-6)
+    relaxations.bound_by_makespan("distance_nm", fastest[M])
+    capped = _plan(solver, relaxations, fastest[M])
+    assert capped.objectives["makespan_h"] == pytest.approx(fastest[M], rel=1e-6)
+    assert capped.objectives["distance_nm"] == pytest.approx(fastest[D], rel=1e-6)
+
+
+@pytest.mark.parametrize("seed", [f"covers:{k}" for k in range(10)])
+def test_route_plans_are_feasible_within_their_cap_and_no_better_than_brute_force(seed):
+    """Random missions (Allen and vehicle dependencies across UAVs, which the routes
+    leave out: the cores cut such choices): each plan passes the evaluator, keeps its
+    makespan cap, and is no shorter than the brute force's shortest plan under it."""
+    _, instance, decision_sets = small_mission(random.Random(seed), 800)
+    vectors = brute(instance, decision_sets).vectors
+    if not vectors:
+        return
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    relaxations.bounds(["distance_nm"])
+    for cap in (None, sorted(v[M] for v in vectors)[len(vectors) // 2]):
+        if cap is not None:
+            relaxations.bound_by_makespan("distance_nm", cap)
+        result = _plan(solver, relaxations, cap)
+        if result is None:
+            continue
+        verdict = evaluate(instance, result.plan)
+        assert verdict.feasible
+        values = verdict.objectives
+        if cap is not None:
+            assert values["makespan_h"] <= cap + 2 * solver.mission.resolution("makespan_h")
+        least = min(v[D] for v in vectors
+                    if cap is None or v[M] <= values["makespan_h"] * (1 + 1e-9))
+        assert values["distance_nm"] >= least * (1 - 1e-6)
