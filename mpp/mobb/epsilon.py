@@ -106,8 +106,12 @@ class _Search:
         self._hint_values = [(evaluate(self.instance, p).objectives, p) for p in self.hints]
 
     # ------------------------------------------------------------------ solves
+    def budget_spent(self) -> bool:
+        """Whether ``max_subsolves`` sub-solves have run."""
+        return self.max_subsolves is not None and self.subsolves >= self.max_subsolves
+
     def out_of_budget(self) -> bool:
-        if self.max_subsolves is not None and self.subsolves >= self.max_subsolves:
+        if self.budget_spent():
             return True
         return self.deadline is not None and time.monotonic() + self.overrun >= self.deadline
 
@@ -276,7 +280,10 @@ class _Search:
         """Keep the plan that flies the route relaxation's best integer choice of routes
         under CP ``bounds`` (`route_plan`, at most `PLAN_SECONDS`), if there is a new
         one, and return its point: at 18 tasks and more it is often shorter than the
-        sweep's and the heuristic's."""
+        sweep's and the heuristic's. It counts as a sub-solve of the budget."""
+        if self.budget_spent():
+            return None
+        self.subsolves += 1
         until = time.monotonic() + min(PLAN_SECONDS, _left(deadline))
         result = route_plan(self.solver, relaxations.columns, self.objectives, bounds,
                             until, self.workers)
