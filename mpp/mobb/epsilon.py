@@ -298,19 +298,24 @@ class _Search:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route
         relaxation, one cap b at a time where it is expected to lower the certified gap
         of the points found and hinted most (`cap_to_lift`), each cap once, until none
-        is left or ``deadline``. The sweep's statements there are CP-SAT's bounds of
-        sub-solves cut short, far weaker at 18 tasks and more."""
+        is left or ``deadline``; a cap whose bound lifts nothing above the ideal point
+        rules out the looser ones (the relaxation tightens as the cap falls). The
+        sweep's statements there are CP-SAT's bounds of sub-solves cut short, far weaker
+        at 18 tasks and more."""
         known = [tuple(values[n] for n in self.objectives)
                  for values in [r.objectives for r in self.found.values()]
                  + [values for values, _ in self._hint_values]]
         front = [known[k] for k in nondominated(known)]
         tried: set[float] = set()
+        futile = math.inf  # the least cap whose bound lifted nothing: looser ones cannot
         while _left(deadline) > 0:
-            cap = cap_to_lift(front, self.lower_bound_set().corners, CAP_STEP, tried)
+            cap = cap_to_lift(front, self.lower_bound_set().corners, CAP_STEP, tried, futile)
             if cap is None:
                 return
             tried.add(cap)
             first = relaxations.bound_by_makespan(self.objectives[0], cap, _left(deadline))
+            if first <= self.ideal[0]:
+                futile = cap
             self.statements.append(((None, cap), first))
             mm = self.solver.mission  # a plan's CP makespan is up to the resolution above it
             units = mm.to_units("makespan_h", cap) + mm.resolution_units("makespan_h")

@@ -16,6 +16,7 @@ the ideal point, leave for plans (in the objectives' own units); `certified_gap`
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable, Sequence
 
 import numpy as np
@@ -91,10 +92,11 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
 
 
 def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
-                step: float, tried: Iterable[float] = ()) -> float | None:
-    """Two objectives: the cap b on f2, other than those ``tried``, for which a statement
-    "every plan with f2 <= b has f1 >= LB" is expected to lower the certified gap the
-    most, or None when no cap is left that could lift the corner that sets it.
+                step: float, tried: Iterable[float] = (), below: float = math.inf
+                ) -> float | None:
+    """Two objectives: the cap b < ``below`` on f2, other than those ``tried``, for
+    which a statement "every plan with f2 <= b has f1 >= LB" is expected to lower the
+    certified gap the most, or None when no cap is left that could lift the corner that sets it.
 
     The cap lies ``step`` (relative) below a point's f2, above that corner's. LB is predicted
     as the least f1 of the front's points under the cap, less the relative gap between
@@ -113,7 +115,7 @@ def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[flo
         return max(min(_excess(p, c) for p in front)
                    for c in ((lifted, worst[1]), (worst[0], cap)))
 
-    caps = sorted({p[1] * (1 - step) for p in front if p[1] * (1 - step) > worst[1]}
+    caps = sorted({p[1] * (1 - step) for p in front if worst[1] < p[1] * (1 - step) < below}
                   - set(tried))
     return min(caps, key=expected, default=None)
 

@@ -105,15 +105,16 @@ def test_subsolve_budget_stops_the_search_unproven():
 
 @pytest.mark.parametrize(("name", "objectives"), [CASES[0], CASES[2], CASES[6], CASES[7]])
 def test_certified_gap_bounds_the_distance_to_the_brute_force_front(name, objectives):
-    """Cut short after 1, 2, ..., 12 sub-solves, then every fifth budget (a run costs as
-    many sub-solves as its budget: trade_off's 57 would take minutes), every brute-force
+    """Cut short after 1, 2, ..., 6 sub-solves, then every eighth budget (a run costs as
+    many sub-solves as its budget, and its relaxations: trade_off's 57 would take
+    minutes), every brute-force
     point is within the certified gap (relative, in every objective) of a returned point."""
     instance = load(name)
     brute = brute_front(instance, objectives)
     full = exact_front(instance, objectives)
     certified_unproven = 0
     end = full.stats["subsolves"] + len(objectives)
-    for budget in sorted({*range(1, min(end, 13)), *range(13, end, 5), end - 1}):
+    for budget in sorted({*range(1, min(end, 7)), *range(7, end, 8), end - 1}):
         cut = exact_front(instance, objectives, max_subsolves=budget)
         gap = cut.stats["gap"]
         if gap is None:  # a lower bound still zero: nothing certified

@@ -97,7 +97,12 @@ def test_cap_to_lift_balances_the_two_corners_a_cap_leaves():
     (120, 5). The front's end is 1/9 above the corners, so capped just below 10 the
     bound is expected at 120 / (10/9) = 108: corners (108, 4) and (90, 9.99), gaps 1/4
     and 1/9. Capped just below 5 nothing is expected under the cap: 1/3 stays. The first
-    cap is chosen; no cap lies above a corner at the front's largest makespan."""
+    cap is chosen, unless it was tried or is not below ``below``; no cap lies above a
+    corner at the front's largest makespan."""
     assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3) == pytest.approx(9.99)
+    for left in ({"tried": [9.99]}, {"below": 9.99}):
+        assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3,
+                           **left) == pytest.approx(4.995)
+    assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3, below=4.995) is None
     assert cap_to_lift([(100, 10)], [(90, 10)], 1e-3) is None
     assert cap_to_lift([], [(90, 4)], 1e-3) is None
