@@ -262,7 +262,8 @@ class _Search:
         """For a front cut short, where no sub-solve proved the ideal: raise the ideal
         point of summed objectives to the routing and route relaxations' bounds
         (`mpp.cp.columns`, its columns started from the plans found and hinted) and
-        fly the routes' best choice (`route_plan`); then, for (summed, makespan)
+        fly the routes' best choice (`route_plan`) unless a point attains the bound;
+        then, for (summed, makespan)
         fronts, add the route relaxation's statements under makespan caps
         (`lift_by_makespan`); until ``deadline``."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
@@ -270,7 +271,7 @@ class _Search:
         bounds = relaxations.bounds(self.objectives, _left(deadline))
         for i, name in enumerate(self.objectives):
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
-        if self.objectives[0] in SUMMED:
+        if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
         if self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",):
             self.lift_by_makespan(relaxations, deadline)
@@ -299,12 +300,11 @@ class _Search:
         relaxation, one cap b at a time where it is expected to lower the certified gap
         of the points found and hinted most (`cap_to_lift`), each cap once, until none
         is left or ``deadline``; a cap whose bound lifts nothing above the ideal point
-        rules out the looser ones (the relaxation tightens as the cap falls). The
-        sweep's statements there are CP-SAT's bounds of sub-solves cut short, far weaker
-        at 18 tasks and more."""
-        known = [tuple(values[n] for n in self.objectives)
-                 for values in [r.objectives for r in self.found.values()]
-                 + [values for values, _ in self._hint_values]]
+        rules out the looser ones (the relaxation tightens as the cap falls). Under each
+        cap the routes are flown unless a point there attains its bound. The sweep's
+        statements there are CP-SAT's bounds of sub-solves cut short, far weaker at 18
+        tasks and more."""
+        known = self.known()
         front = [known[k] for k in nondominated(known)]
         tried: set[float] = set()
         futile = math.inf  # the least cap whose bound lifted nothing: looser ones cannot
@@ -317,16 +317,31 @@ class _Search:
             if first <= self.ideal[0]:
                 futile = cap
             self.statements.append(((None, cap), first))
+            if _attained(front, first, cap):
+                continue
             mm = self.solver.mission  # a plan's CP makespan is up to the resolution above it
             units = mm.to_units("makespan_h", cap) + mm.resolution_units("makespan_h")
             if (point := self.fly_routes(relaxations, {"makespan_h": units}, deadline)):
                 front.append(point)
+
+    def known(self) -> list[tuple[float, ...]]:
+        """The objective values of the points found and the plans hinted."""
+        return [tuple(values[n] for n in self.objectives)
+                for values in [r.objectives for r in self.found.values()]
+                + [values for values, _ in self._hint_values]]
 
     def lower_bound_set(self) -> LowerBoundSet:
         lower = LowerBoundSet(self.ideal)
         for bounds, first in self.statements:
             lower.cut(bounds, first)
         return lower
+
+
+def _attained(points: Sequence[Sequence[float]], first: float, cap: float = math.inf
+              ) -> bool:
+    """Whether some point with f2 <= ``cap`` has f1 within `CAP_STEP` of the bound
+    ``first``: no plan flown there could lower the gap by more than the step."""
+    return any(p[0] <= first * (1 + CAP_STEP) and (len(p) < 2 or p[1] <= cap) for p in points)
 
 
 def _left(deadline: float | None) -> float:
