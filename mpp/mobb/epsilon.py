@@ -263,9 +263,8 @@ class _Search:
         point of summed objectives to the routing and route relaxations' bounds
         (`mpp.cp.columns`, its columns started from the plans found and hinted) and
         fly the routes' best choice (`route_plan`) unless a point attains the bound;
-        then, for (summed, makespan)
-        fronts, add the route relaxation's statements under makespan caps
-        (`lift_by_makespan`); until ``deadline``."""
+        then, for (summed, makespan) fronts, add the route relaxation's statements
+        under makespan caps (`lift_by_makespan`); until ``deadline``."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         bounds = relaxations.bounds(self.objectives, _left(deadline))

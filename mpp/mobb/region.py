@@ -96,7 +96,8 @@ def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[flo
                 ) -> float | None:
     """Two objectives: the cap b < ``below`` on f2, other than those ``tried``, for
     which a statement "every plan with f2 <= b has f1 >= LB" is expected to lower the
-    certified gap the most, or None when no cap is left that could lift the corner that sets it.
+    certified gap the most, or None when no cap is left that could lift the corner that
+    sets it.
 
     The cap lies ``step`` (relative) below a point's f2, above that corner's. LB is predicted
     as the least f1 of the front's points under the cap, less the relative gap between

@@ -107,8 +107,8 @@ def test_subsolve_budget_stops_the_search_unproven():
 def test_certified_gap_bounds_the_distance_to_the_brute_force_front(name, objectives):
     """Cut short after 1, 2, ..., 6 sub-solves, then every eighth budget (a run costs as
     many sub-solves as its budget, and its relaxations: trade_off's 57 would take
-    minutes), every brute-force
-    point is within the certified gap (relative, in every objective) of a returned point."""
+    minutes), every brute-force point is within the certified gap (relative, in every
+    objective) of a returned point."""
     instance = load(name)
     brute = brute_front(instance, objectives)
     full = exact_front(instance, objectives)
