@@ -40,9 +40,11 @@ from ortools.linear_solver import pywraplp
 from ortools.sat.python import cp_model
 
 from mpp.cp.floors import SUMMED
+from mpp.cp.labelling import MAX_TASKS, Labelling
 from mpp.cp.model import DEPOT, MissionModel
 from mpp.cp.relaxation import BOUND_DERATE, RoutingLP
-from mpp.evaluate import LIMIT_TOLERANCE, evaluate
+from mpp.cp.route_rules import RouteRules, route_rules
+from mpp.evaluate import evaluate
 from mpp.model import Plan
 
 COST_SCALE = 1000
@@ -96,43 +98,30 @@ def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
 
 
 class _Pricing:
-    """UAV u's pricing problem: its routes as a CP-SAT circuit; the objective is set per
-    call from the duals."""
+    """UAV u's pricing problem: its routes as a CP-SAT circuit under its `RouteRules`;
+    the objective is set per call from the duals."""
 
-    def __init__(self, relaxation: RoutingLP, u: int) -> None:
-        mission = relaxation.mission
-        inst, q, n = mission.instance, mission.time_unit_h, len(mission.instance.tasks)
-        self.relaxation, self.u = relaxation, u
-        self.tasks = mission.nodes[u]  # node k + 1 is tasks[k]
+    def __init__(self, relaxation: RoutingLP, rules: RouteRules) -> None:
+        self.relaxation, self.rules, self.u = relaxation, rules, rules.u
+        self.tasks = rules.tasks
         m = self.model = cp_model.CpModel()
         fly = m.new_bool_var("fly")
         self.visit = [m.new_bool_var(f"v{t}") for t in self.tasks]
-        diff = mission.min_diff
         start = []
-        for t, lit in zip(self.tasks, self.visit, strict=True):
+        for lit, early, late in zip(self.visit, rules.early, rules.late, strict=True):
             m.add_implication(lit, fly)
-            early, late = (0, mission.horizon) if diff is None else (diff[n, t], -diff[t, n])
-            start.append(m.new_int_var(max(0, int(early) - 1), int(late) + 1, ""))
-        if diff is not None:  # pairs kept apart by more than their windows imply
-            for a, ta in enumerate(self.tasks):
-                for b, tb in enumerate(self.tasks):
-                    if a != b and diff[ta, tb] > diff[ta, n] + diff[n, tb]:
-                        m.add(start[b] - start[a] >= int(diff[ta, tb]) - 2)
-        fastest: dict[tuple[int, int], float] = {}
-        for arc in mission.arcs_of[u]:
-            fastest[arc.i, arc.j] = min(fastest.get((arc.i, arc.j), math.inf), arc.hours)
-        uav = inst.uavs[u]
-        horizon = self.horizon = 2 * mission.horizon
+            start.append(m.new_int_var(early, late, ""))
+        for (a, b), least in rules.apart.items():
+            m.add(start[b] - start[a] >= least)
+        horizon = self.horizon = rules.horizon
         departure = m.new_int_var(0, horizon, "")
         back = self.back = m.new_int_var(0, horizon, "")
-        m.add(back - departure <= math.ceil(uav.autonomy_h * (1 + LIMIT_TOLERANCE) / q) + 2)
+        m.add(back - departure <= rules.span)
         circuit = [(DEPOT, DEPOT, ~fly)] + [(k + 1, k + 1, ~v) for k, v in enumerate(self.visit)]
         self.legs: dict[tuple[int, int], cp_model.IntVar] = {}
-        for (i, j), hours in fastest.items():
+        for (i, j), least in rules.least.items():
             lit = self.legs[i, j] = m.new_bool_var("")
             circuit.append((i, j, lit))
-            before = 0.0 if i == DEPOT else inst.tasks[self.tasks[i - 1]].duration_h
-            least = math.floor((before + hours) / q) - 1
             if i == DEPOT:
                 m.add(departure <= start[j - 1] - least).only_enforce_if(lit)
             elif j == DEPOT:
@@ -140,24 +129,16 @@ class _Pricing:
             else:
                 m.add(start[j - 1] >= start[i - 1] + least).only_enforce_if(lit)
         m.add_circuit(circuit)
-        for name, limit in (("flight_time_h", uav.autonomy_h), ("distance_nm", uav.range_nm),
-                            ("fuel_kg", uav.fuel_kg)):
-            scale = 1e6 / max(limit, 1e-9)
-            m.add(sum(math.floor(scale * v) * lit for v, lit in self._terms(name)) <= math.ceil(
-                scale * limit * (1 + LIMIT_TOLERANCE)))
-        position = {t: k for k, t in enumerate(self.tasks)}
-        for dep in inst.dependencies:
-            if dep.type not in ("same_uav", "diff_uav"):
-                continue
-            a, b = (position.get(inst.task_index[t]) for t in (dep.a, dep.b))
-            if dep.type == "diff_uav" and a is not None and b is not None:
-                m.add(self.visit[a] + self.visit[b] <= 1)
-            elif dep.type == "same_uav":
-                if a is not None and b is not None:
-                    m.add(self.visit[a] == self.visit[b])
-                for k in (a, b):
-                    if k is not None and (a is None or b is None):  # the other is not u's
-                        m.add(self.visit[k] == 0)
+        for budget in rules.budgets:
+            m.add(sum(budget.legs[leg] * lit for leg, lit in self.legs.items())
+                  + sum(c * v for c, v in zip(budget.tasks, self.visit, strict=True))
+                  <= budget.most)
+        for a, b in rules.exclusive:
+            m.add(self.visit[a] + self.visit[b] <= 1)
+        for a, b in rules.together:
+            m.add(self.visit[a] == self.visit[b])
+        for k in rules.barred:
+            m.add(self.visit[k] == 0)
         self.solver = cp_model.CpSolver()
         self.solver.parameters.num_workers = 1
 
@@ -172,11 +153,9 @@ class _Pricing:
         return terms
 
     def price(self, name: str, duals: Sequence[float], once: float, effort: float,
-              seconds: float, back_by: int | None = None) -> tuple[float, list[Route], bool]:
-        """A lower bound on the least cost of u's routes (back by ``back_by`` CP time
-        units, if given) less their tasks' ``duals``, the routes of negative reduced cost
-        (less ``once``, the dual of u's one route too) the search met (best last, at most
-        `ROUTES_PER_SOLVE`), and whether the bound is proven to be the least."""
+              seconds: float, back_by: int | None = None) -> Answer:
+        """UAV u's `Answer` for tasks' ``duals`` and ``once``, the dual of its one
+        route, over its routes back by ``back_by`` CP time units (if given)."""
         terms = [(math.floor(COST_SCALE * value), lit) for value, lit in self._terms(name, duals)]
         self.model.minimize(sum(c * lit for c, lit in terms))
         latest = self.horizon if back_by is None else max(0, min(self.horizon, back_by))
@@ -188,12 +167,26 @@ class _Pricing:
         met = _Routes(self, costs, duals, once, effort <= QUICK_EFFORT)
         status = self.solver.solve(self.model, met)
         trivial = sum(min(0, c) for c, _ in terms)  # every task of negative cost, no leg
+        exhausted = status != cp_model.OPTIMAL and not met.enough
         if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
-            return trivial / COST_SCALE, [], False
+            return Answer(trivial / COST_SCALE, [], False, exhausted)
         bound = min(0.0, max(trivial, self.solver.best_objective_bound) / COST_SCALE)
-        return bound, [Route(self.u, tasks, {name: value}, back)
-                       for tasks, value, back in met.routes[-ROUTES_PER_SOLVE:]], (
-            status == cp_model.OPTIMAL)
+        return Answer(bound, [Route(self.u, tasks, {name: value}, back)
+                              for tasks, value, back in met.routes[-ROUTES_PER_SOLVE:]],
+                      status == cp_model.OPTIMAL, exhausted)
+
+
+class Answer(NamedTuple):
+    """A pricing solve: a lower bound on the least reduced cost of the UAV's routes
+    (their cost less their tasks' duals), the routes of negative reduced cost (less the
+    dual of its one route too) the search met (best last, at most `ROUTES_PER_SOLVE`),
+    whether the bound is proven to be the least, and whether the search stopped at its
+    effort or time rather than at a proof or its columns."""
+
+    bound: float
+    routes: list[Route]
+    optimal: bool
+    exhausted: bool
 
 
 class _Routes(cp_model.CpSolverSolutionCallback):
@@ -205,7 +198,7 @@ class _Routes(cp_model.CpSolverSolutionCallback):
                  once: float, quick: bool) -> None:
         super().__init__()
         self.pricing, self.costs, self.duals, self.once = pricing, costs, duals, once
-        self.quick = quick
+        self.quick, self.enough = quick, False
         self.routes: list[tuple[frozenset[int], float, int]] = []
 
     def on_solution_callback(self) -> None:
@@ -215,6 +208,7 @@ class _Routes(cp_model.CpSolverSolutionCallback):
         if value - sum(self.duals[t] for t in tasks) - self.once < -1e-6 * max(1.0, value):
             self.routes.append((tasks, value, self.value(self.pricing.back)))
             if self.quick and len(self.routes) >= ROUTES_PER_SOLVE:
+                self.enough = True
                 self.stop_search()  # columns enough: the bound comes when none are left
 
 
@@ -228,12 +222,22 @@ class ColumnGeneration:
         self.routes = list(routes)
         mission = relaxation.mission
         self.flyers = [u for u in range(len(mission.instance.uavs)) if mission.nodes[u]]
+        self._rules: dict[int, RouteRules] = {}
         self._pricing: dict[int, _Pricing] = {}
+        self._labelling: dict[int, Labelling | None] = {}
+        self._labelled: set[int] = set()
+        """The UAVs priced by their labelling first (`_price`)."""
+
+    def rules(self, u: int) -> RouteRules:
+        """UAV u's route rules."""
+        if u not in self._rules:
+            self._rules[u] = route_rules(self.relaxation, u)
+        return self._rules[u]
 
     def pricing(self, u: int) -> _Pricing:
-        """UAV u's pricing problem."""
+        """UAV u's CP-SAT pricing problem."""
         if u not in self._pricing:
-            self._pricing[u] = _Pricing(self.relaxation, u)
+            self._pricing[u] = _Pricing(self.relaxation, self.rules(u))
         return self._pricing[u]
 
     def bound(self, name: str, time_limit: float = math.inf, floor: float = 0.0,
@@ -352,15 +356,30 @@ class ColumnGeneration:
                deadline: float, back_by: int | None) -> tuple[float, list]:
         """The Lagrangian bound of ``duals`` (the tasks') and the routes of negative
         reduced cost (``once``: the duals of the UAVs' one route each; every route back
-        by ``back_by``): quick solves first, full ones if these found none and did not
-        all prove."""
+        by ``back_by``). A UAV is priced by CP-SAT, quick solves first and full ones if
+        these found no column, until a quick solve of its runs out of effort; from then
+        on by its labelling, which is exact over a wider set of routes and does not tire
+        as CP-SAT's search does. CP-SAT prices it again where its labelling gives up,
+        and where it leaves it unsettled (a negative least, but no route that keeps
+        every rule) if no column came from any labelling."""
         required = self.relaxation.mission.instance.tasks
         base = sum(d * task.uavs_required for d, task in zip(duals, required, strict=True))
         least: dict[int, float] = {}  # a bound for every UAV, or no bound at all
-        proven: set[int] = set()
         found: list[Route] = []
+        unsettled = []
+        for u in [u for u in self.flyers if u in self._labelled]:
+            priced = self._label(u, name, duals, once[u], deadline, back_by)
+            if priced is None:
+                self._labelled.discard(u)
+                continue
+            least[u], routes = priced
+            found += routes
+            if not routes and least[u] < once[u] - 1e-9:
+                unsettled.append(u)
+        todo = [u for u in self.flyers if u not in least] + ([] if found else unsettled)
+        proven: set[int] = set()
 
-        def solve(u: int, effort: float) -> tuple[float, list[Route], bool] | None:
+        def solve(u: int, effort: float) -> Answer | None:
             left = deadline - time.monotonic()
             if left <= 0:
                 return None
@@ -368,18 +387,50 @@ class ColumnGeneration:
 
         with ThreadPoolExecutor(PRICING_THREADS) as pool:
             for effort in (QUICK_EFFORT, FULL_EFFORT):
-                todo = [u for u in self.flyers if u not in proven]
+                todo = [u for u in todo if u not in proven]
                 answers = list(pool.map(solve, todo, [effort] * len(todo)))
                 if any(answer is None for answer in answers):
                     return -math.inf, []  # the deadline came before some UAV's bound
-                for u, (bound, routes, optimal) in zip(todo, answers, strict=True):
-                    least[u] = max(least.get(u, -math.inf), bound)
-                    if optimal:
+                for u, answer in zip(todo, answers, strict=True):
+                    least[u] = max(least.get(u, -math.inf), answer.bound)
+                    if answer.optimal:
                         proven.add(u)
-                    found += routes
+                    if answer.exhausted and effort == QUICK_EFFORT and (
+                            self._labelling_of(u) is not None):
+                        self._labelled.add(u)
+                    found += answer.routes
                 if found:
                     break
         return base + sum(min(0.0, b) for b in least.values()), found
+
+    def _labelling_of(self, u: int) -> Labelling | None:
+        """UAV u's labelling, None if it has too many tasks for one."""
+        if u not in self._labelling:
+            rules = self.rules(u)
+            self._labelling[u] = Labelling(rules) if len(rules.tasks) <= MAX_TASKS else None
+        return self._labelling[u]
+
+    def _label(self, u: int, name: str, duals: Sequence[float], once: float,
+               deadline: float, back_by: int | None) -> tuple[float, list[Route]] | None:
+        """UAV u's labelling: a bound on its least reduced cost and its best routes of
+        negative reduced cost (less ``once``; `ROUTES_PER_SOLVE` at most), or None if it
+        gave up (or u has too many tasks for one)."""
+        labelling = self._labelling_of(u)
+        if labelling is None:
+            return None
+        rules, relax = labelling.rules, self.relaxation
+        legs = {leg: relax.cheapest[u, *leg][name] for leg in rules.least}
+        tasks = [relax.task_cost[t, u][name] - duals[t] for t in rules.tasks]
+        priced = labelling.price(legs, tasks, back_by, deadline)
+        if priced is None:
+            return None
+        routes = []
+        for path, reduced, back in priced.routes:
+            flown = frozenset(rules.tasks[k] for k in path)
+            value = reduced + sum(duals[t] for t in flown)
+            if reduced - once < -1e-6 * max(1.0, value):
+                routes.append(Route(u, flown, {name: value}, back))
+        return priced.least, routes[:ROUTES_PER_SOLVE]
 
 
 class Relaxations:

@@ -47,7 +47,7 @@ def _floor(x: float) -> int:
     return math.floor(x + _EPS)
 
 
-def _longest_paths(size: int, edges: list[tuple[int, int, int]]) -> np.ndarray | None:
+def longest_paths(size: int, edges: list[tuple[int, int, int]]) -> np.ndarray | None:
     """``D[i, j]``: the least ``x[j] - x[i]`` that difference constraints ``x[j] - x[i] >=
     c`` (edges ``(i, j, c)``) imply, -inf if none; None if they contradict each other."""
     dist = np.full((size, size), -np.inf)
@@ -340,7 +340,7 @@ class MissionModel:
                 edges.append((tl, tr, c))
                 if op == "==":
                     edges.append((tr, tl, -c))
-        return _longest_paths(n + 1, edges)
+        return longest_paths(n + 1, edges)
 
     # --------------------------------------------------------------- GCS rules
     def _gcs_constraints(self) -> None:

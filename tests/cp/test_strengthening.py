@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from ortools.sat.python import cp_model
 
-from mpp.cp.model import MissionModel, _longest_paths
+from mpp.cp.model import MissionModel, longest_paths
 from mpp.cp.solve import Solver
 from mpp.evaluate import evaluate
 from mpp.io import load_instance, load_plan
@@ -25,7 +25,7 @@ LADDER = Path(__file__).resolve().parents[2] / "instances" / "ladder"
 def test_longest_paths_chain_and_origin():
     """x1 - x0 >= 3, x2 - x1 >= 4, x2 - x0 <= 10: least x2 - x0 is 7, least x0 - x2 is
     -10, least x0 - x1 is -6 (through x2)."""
-    d = _longest_paths(3, [(0, 1, 3), (1, 2, 4), (2, 0, -10)])
+    d = longest_paths(3, [(0, 1, 3), (1, 2, 4), (2, 0, -10)])
     assert d is not None
     assert (d[0, 1], d[1, 2], d[0, 2]) == (3, 4, 7)
     assert (d[2, 0], d[1, 0]) == (-10, -6)
@@ -33,11 +33,11 @@ def test_longest_paths_chain_and_origin():
 
 
 def test_longest_paths_contradiction():
-    assert _longest_paths(2, [(0, 1, 5), (1, 0, -4)]) is None
+    assert longest_paths(2, [(0, 1, 5), (1, 0, -4)]) is None
 
 
 def test_unconstrained_pair_is_minus_infinity():
-    d = _longest_paths(2, [])
+    d = longest_paths(2, [])
     assert d is not None and math.isinf(d[0, 1]) and d[0, 1] < 0
 
 

@@ -1,0 +1,324 @@
+"""The least reduced cost of a UAV's routes by labelling over ng-routes: the route
+relaxation's fast pricing (`mpp.cp.columns`), exact over a superset of the routes its
+CP-SAT pricing searches, so that its least is a valid Lagrangian bound.
+
+A label is a partial route from the base to a task: its cost less the duals, what it
+spent of each budget (`RouteRules.budgets`), its visits, and its timing as three numbers:
+the earliest start ``E`` of its last task, the least time ``L`` from departure to that
+start, and the latest departure ``D`` that keeps every window. Any departure d <= D
+then starts the last task at max(E, d + L), so the least span of the route closed by a
+return leg of least time l is max(E - d, L) + l at the latest d that the return cap
+allows (Savelsbergh 1992, "The vehicle routing problem with time windows: minimizing
+route duration", ORSA Journal on Computing 4(2)). Labels are extended visit by visit;
+one at a task dominates another there when it is no worse in every number, has made no
+more visits, and its memory is a subset.
+
+The memory makes the routes ng-routes (Baldacci, Mingozzi and Roberti 2011, "New route
+relaxation and pricing strategies for the vehicle routing problem", Operations Research
+59(5)): a route may not come back to a task it remembers, and it forgets each task once
+it visits one outside the task's neighbourhood (the task and its ``NG_SIZE`` - 1 nearest).
+Left out, so that it stays a relaxation of the CP-SAT pricing: the time network's least
+differences between tasks that are not consecutive, and the vehicle dependencies. The
+routes it returns are those of its labels that are elementary and keep every rule
+(`flown_back`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping, Sequence
+from itertools import pairwise
+from typing import NamedTuple
+
+import numpy as np
+
+from mpp.cp.model import DEPOT, longest_paths
+from mpp.cp.route_rules import RESOURCES, RouteRules
+
+NG_SIZE = 8
+"""A task's neighbourhood: itself and its nearest tasks (by leg distance)."""
+
+MAX_LABELS = 20_000
+"""Labels kept at most in one pricing; beyond it the labelling gives up."""
+
+MAX_GROWTH = 10
+"""Labellings at most in one pricing, the neighbourhoods grown between them."""
+
+LEARN_FROM = 5
+"""The best routes whose cycles widen the neighbourhoods after a labelling."""
+
+MAX_TASKS = 62
+"""Tasks a UAV may have at most for its labelling (memories are 64-bit sets)."""
+
+_BLOCK = 512
+"""Labels compared at once in the dominance test (memory is block x labels)."""
+
+
+class Priced(NamedTuple):
+    """A labelling's answer: the least reduced cost over the ng-routes (at most 0: not
+    flying costs nothing), and the elementary routes that keep every rule, of negative
+    reduced cost, best first: (tasks in order, as positions; reduced cost; least
+    return)."""
+
+    least: float
+    routes: list[tuple[tuple[int, ...], float, int]]
+
+
+class Labelling:
+    """UAV ``rules.u``'s ng-route labelling; its arrays are built once, the costs are
+    given per call."""
+
+    def __init__(self, rules: RouteRules) -> None:
+        self.rules = rules
+        m = len(rules.tasks)
+        size = self.size = m + 1
+        least = np.zeros((size, size), dtype=np.int64)
+        arc = np.zeros((size, size), dtype=bool)
+        for (i, j), value in rules.least.items():
+            if i != DEPOT and j != DEPOT:
+                value = max(value, rules.apart.get((i - 1, j - 1), value))
+                if value + rules.apart.get((j - 1, i - 1), -value) > 0:
+                    continue  # j's start cannot follow i's by that much
+            least[i, j], arc[i, j] = value, True
+        for k in rules.barred:
+            arc[k + 1, :] = arc[:, k + 1] = False
+        self.least, self.arc = least, arc
+        self.early = np.array([0, *rules.early], dtype=np.int64)
+        self.late = np.array([rules.horizon, *rules.late], dtype=np.int64)
+        spend = np.zeros((len(rules.budgets), size, size), dtype=np.int64)
+        for r, budget in enumerate(rules.budgets):
+            for (i, j), value in budget.legs.items():
+                spend[r, i, j] = value + (budget.tasks[j - 1] if j != DEPOT else 0)
+        self.spend = spend
+        self.most = np.array([b.most for b in rules.budgets], dtype=np.int64)
+        self._neighbourhoods()
+
+    def _neighbourhoods(self) -> None:
+        """Each task's neighbourhood as a bit set of positions (``near[j]`` for node j):
+        itself and its ``NG_SIZE`` - 1 nearest tasks by leg distance."""
+        size = self.size
+        gap = np.full((size, size), np.inf)
+        for (i, j), value in self.rules.budgets[RESOURCES.index("distance_nm")].legs.items():
+            gap[i, j] = value
+        gap = np.minimum(gap, gap.T)[1:, 1:]
+        np.fill_diagonal(gap, -np.inf)  # a task is first in its own neighbourhood
+        self.near = np.zeros(size, dtype=np.int64)
+        for k, row in enumerate(gap):
+            for t in np.argsort(row, kind="stable")[:NG_SIZE]:
+                self.near[k + 1] |= 1 << int(t)
+
+    def _learn(self, path: Sequence[int]) -> bool:
+        """Widen the neighbourhoods so that no route repeats a cycle of ``path`` (every
+        task between two visits of t remembers t: Roberti and Mingozzi 2014, "Dynamic
+        ng-path relaxation for the delivery man problem", Transportation Science 48(3));
+        whether any grew."""
+        grew = False
+        for a, t in enumerate(path):
+            if t in path[a + 1:]:
+                b = path.index(t, a + 1)
+                for v in path[a + 1:b]:
+                    grew |= not (self.near[v + 1] >> t) & 1
+                    self.near[v + 1] |= 1 << t
+        return grew
+
+    def price(self, legs: Mapping[tuple[int, int], float], tasks: Sequence[float],
+              back_by: int | None = None, deadline: float = math.inf) -> Priced | None:
+        """The least reduced cost of the routes back by ``back_by`` CP units (if given)
+        where leg (i, j) costs ``legs[i, j]`` and visiting the k-th task ``tasks[k]``
+        (its cost less its dual); None if the labels outgrow `MAX_LABELS` or the
+        ``deadline`` (`time.monotonic`) comes first. While the
+        least is a route with a cycle, the neighbourhoods grow and the labelling runs
+        again (at most `MAX_GROWTH` times)."""
+        size = self.size
+        cost = np.full((size, size), np.inf)
+        for (i, j), value in legs.items():
+            if self.arc[i, j]:
+                cost[i, j] = value + (tasks[j - 1] if j != DEPOT else 0.0)
+        back = self.rules.horizon if back_by is None else min(self.rules.horizon, back_by)
+        to_go = self._to_go(cost)
+        for _ in range(MAX_GROWTH):
+            labelled = self._label(cost, to_go, back, deadline)
+            if labelled is None:
+                return None
+            least, paths = labelled
+            if not paths or len(set(paths[0][0])) == len(paths[0][0]) or not any(
+                    [self._learn(path) for path, _, _ in paths[:LEARN_FROM]]):
+                break
+        routes, seen = [], set()
+        for path, rc, _ in paths:
+            tasks_flown = frozenset(path)
+            if len(tasks_flown) == len(path) and tasks_flown not in seen:
+                home = flown_back(self.rules, path, back)
+                if home is not None:
+                    seen.add(tasks_flown)
+                    routes.append((tuple(path), rc, home))
+        return Priced(least, routes)
+
+    def _label(self, cost: np.ndarray, to_go: np.ndarray, back: int, deadline: float
+               ) -> tuple[float, list[tuple[list[int], float, int]]] | None:
+        """One labelling: the least reduced cost over the ng-routes back by ``back``,
+        and those of negative reduced cost, best first (positions in order, reduced
+        cost, least return); None if the labels outgrow `MAX_LABELS` or the
+        ``deadline`` comes first."""
+        size = self.size
+        # a label: node, keys (cost, E, L, -D, spent...), memory, parent (into history)
+        first = np.flatnonzero(self.arc[DEPOT, 1:]) + 1
+        lo = self.least[DEPOT, first]
+        keys = np.column_stack([cost[DEPOT, first], np.maximum(self.early[first], lo), lo,
+                                lo - self.late[first], self.spend[:, DEPOT, first].T])
+        ok = (keys[:, 1] <= self.late[first]) & (keys[:, 4:] <= self.most).all(axis=1) & (
+            keys[:, 0] + to_go[size - 2, first] < 0)
+        nodes, keys = first[ok], keys[ok]
+        memory = np.left_shift(1, nodes - 1)
+        parent = np.full(len(nodes), -1, dtype=np.int64)
+        history: list[tuple[np.ndarray, np.ndarray]] = []  # per level: nodes, parents
+        kept = {j: np.empty((0, keys.shape[1])) for j in range(1, size)}
+        kept_memory = {j: np.empty(0, dtype=np.int64) for j in range(1, size)}
+        best, found, total, offset = 0.0, [], 0, 0
+        for visits in range(1, size):
+            nodes, keys, memory, parent = self._dominant(nodes, keys, memory, parent,
+                                                         kept, kept_memory)
+            total += len(nodes)
+            if total > MAX_LABELS or time.monotonic() > deadline:
+                return None
+            history.append((nodes, parent))
+            least, closed = self._close(nodes, keys, cost, back)
+            best = min(best, least)
+            found += [(offset + k, rc, home) for k, rc, home in closed]
+            if visits == size - 1 or not len(nodes):
+                break
+            nodes, keys, memory, parent = self._extend(nodes, keys, memory, cost,
+                                                       to_go[size - 2 - visits], offset)
+            offset += len(history[-1][0])
+        node_of = np.concatenate([h[0] for h in history])
+        parent_of = np.concatenate([h[1] for h in history])
+        paths = []
+        for label, rc, home in sorted(found, key=lambda f: f[1]):
+            path = []
+            while label >= 0:
+                path.append(int(node_of[label]) - 1)
+                label = int(parent_of[label])
+            paths.append((path[::-1], rc, home))
+        return best, paths
+
+    def _to_go(self, cost: np.ndarray) -> np.ndarray:
+        """``to_go[r, j]``: the least cost from task j back to the base with at most r
+        more visits, every rule but the legs' left out (a bound for pruning)."""
+        rows = [cost[:, DEPOT].copy()]
+        for _ in range(self.size - 2):
+            rows.append(np.minimum(rows[-1], (cost + rows[-1][None, :]).min(axis=1)))
+        return np.array(rows)
+
+    def _close(self, nodes: np.ndarray, keys: np.ndarray, cost: np.ndarray, back: int
+               ) -> tuple[float, list[tuple[int, float, int]]]:
+        """The least reduced cost of the labels' routes closed by a return leg, and the
+        closed routes of negative reduced cost: (label, reduced cost, least return)."""
+        home = self.least[nodes, DEPOT]
+        e, span_least, latest = keys[:, 1] + home, keys[:, 2] + home, -keys[:, 3]
+        # the departure that keeps the span: at least e - span; the return cap: at most
+        depart = np.maximum(0, e - self.rules.span)
+        ok = self.arc[nodes, DEPOT] & (span_least <= self.rules.span) & (e <= back) & (
+            depart <= np.minimum(latest, back - span_least)) & (
+            (keys[:, 4:] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1)
+        rc = keys[:, 0] + cost[nodes, DEPOT]
+        ok &= rc < 0
+        returns = np.maximum(e, depart + span_least)
+        closed = [(int(k), float(rc[k]), int(returns[k])) for k in np.flatnonzero(ok)]
+        return (float(rc[ok].min()) if ok.any() else 0.0), closed
+
+    def _extend(self, nodes: np.ndarray, keys: np.ndarray, memory: np.ndarray,
+                cost: np.ndarray, to_go: np.ndarray, offset: int
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Every label one visit further, where the legs, windows and budgets allow and
+        the bound ``to_go`` leaves a negative reduced cost possible."""
+        label, j = np.nonzero(self.arc[nodes, :])
+        j_ok = j != DEPOT
+        label, j = label[j_ok], j[j_ok]
+        i = nodes[label]
+        fresh = ((memory[label] >> (j - 1)) & 1) == 0
+        label, j, i = label[fresh], j[fresh], i[fresh]
+        step = self.least[i, j]
+        old = keys[label]
+        e = np.maximum(self.early[j], old[:, 1] + step)
+        span_least = old[:, 2] + step
+        minus_latest = np.maximum(old[:, 3], span_least - self.late[j])
+        spent = old[:, 4:] + self.spend[:, i, j].T
+        value = old[:, 0] + cost[i, j]
+        ok = (e <= self.late[j]) & (spent <= self.most).all(axis=1) & (value + to_go[j] < 0)
+        new = np.column_stack([value, e, span_least, minus_latest, spent])[ok]
+        label, j, i = label[ok], j[ok], i[ok]
+        remembered = (memory[label] & self.near[j]) | np.left_shift(1, j - 1)
+        return j, new, remembered, offset + label
+
+    def _dominant(self, nodes: np.ndarray, keys: np.ndarray, memory: np.ndarray,
+                  parent: np.ndarray, kept: dict[int, np.ndarray],
+                  kept_memory: dict[int, np.ndarray]
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The new labels no other label dominates (a kept one, or a new one before it in
+        lexicographic order, which is all that can), added to ``kept``."""
+        order = np.lexsort((memory, *keys.T[::-1], nodes))
+        nodes, keys, memory, parent = nodes[order], keys[order], memory[order], parent[order]
+        alive = np.ones(len(nodes), dtype=bool)
+        bounds = np.searchsorted(nodes, np.arange(self.size + 1))
+        for j in range(1, self.size):
+            a, b = bounds[j], bounds[j + 1]
+            if a == b:
+                continue
+            for lo in range(a, b, _BLOCK):  # each block against the kept, then itself
+                hi = min(b, lo + _BLOCK)
+                live = lo + np.flatnonzero(~_dominated(keys[lo:hi], memory[lo:hi], kept[j],
+                                                       kept_memory[j]))
+                k, km = keys[live], memory[live]
+                over = _dominance(k, km, k, km) & np.tri(len(live), k=-1, dtype=bool).T
+                live = live[~over.any(axis=0)]
+                alive[lo:hi] = False
+                alive[live] = True
+                kept[j] = np.concatenate([kept[j], keys[live]])
+                kept_memory[j] = np.concatenate([kept_memory[j], memory[live]])
+        return nodes[alive], keys[alive], memory[alive], parent[alive]
+
+
+def _dominance(keys: np.ndarray, memory: np.ndarray, other: np.ndarray,
+               other_memory: np.ndarray) -> np.ndarray:
+    """``over[a, b]``: label a (``keys``, ``memory``) dominates label b of ``other``."""
+    over = (other_memory[None, :] & ~memory[:, None]) == 0
+    for c in range(keys.shape[1]):
+        over &= keys[:, None, c] <= other[None, :, c]
+    return over
+
+
+def _dominated(keys: np.ndarray, memory: np.ndarray, kept: np.ndarray,
+               kept_memory: np.ndarray) -> np.ndarray:
+    """Which labels (``keys``, ``memory``) some ``kept`` label dominates."""
+    if not len(kept):
+        return np.zeros(len(keys), dtype=bool)
+    return _dominance(kept, kept_memory, keys, memory).any(axis=0)
+
+
+def flown_back(rules: RouteRules, path: Sequence[int], back_by: int | None = None
+               ) -> int | None:
+    """The least return of the route flying the tasks at positions ``path`` in that
+    order under every one of ``rules``' timing and vehicle rules (budgets aside), or
+    None if it breaks one; back by ``back_by`` CP units if given."""
+    visited = set(path)
+    if any((a in visited) != (b in visited) for a, b in rules.together) or any(
+            a in visited and b in visited for a, b in rules.exclusive) or (
+            visited & rules.barred):
+        return None
+    k = len(path)
+    origin, depart, home = 0, 1, k + 2  # the starts are 2 .. k + 1
+    edges = [(origin, depart, 0), (depart, home, 0), (home, depart, -rules.span),
+             (home, origin, -(rules.horizon if back_by is None else back_by))]
+    nodes = [DEPOT, *(p + 1 for p in path), DEPOT]
+    for step, (i, j) in enumerate(pairwise(nodes)):
+        if (i, j) not in rules.least:
+            return None
+        edges.append((1 + step, 2 + step, rules.least[i, j]))
+    for s, p in enumerate(path):
+        edges += [(origin, 2 + s, rules.early[p]), (2 + s, origin, -rules.late[p])]
+        for r, q in enumerate(path):
+            if (p, q) in rules.apart:
+                edges.append((2 + s, 2 + r, rules.apart[p, q]))
+    timing = longest_paths(k + 3, edges)
+    return None if timing is None else int(timing[origin, home])
