@@ -4,9 +4,10 @@ single-UAV routes, tighter than the flows of `mpp.cp.relaxation`.
 A plan is a set of routes, one per flying UAV, each task in ``uavs_required`` of them.
 The master LP takes routes fractionally: each task covered at least ``uavs_required``
 times, each UAV's routes summing to at most one. Its columns come from one pricing
-problem per UAV, solved by CP-SAT: the route of least reduced cost (its legs at their
-cheapest and its tasks as in the routing relaxation, less the tasks' duals) among those
-that keep
+problem per UAV (`mpp.cp.route_rules`), solved by CP-SAT, or by the ng-route labelling
+(`mpp.cp.labelling`) once CP-SAT's quick solves for that UAV run out of effort: the
+route of least reduced cost (its legs at their cheapest and its tasks as in the routing
+relaxation, less the tasks' duals) among those that keep
 
 - the time network: every two of its tasks at least `MissionModel.min_diff` apart, each
   leg after the task before it, flown at its fastest;
@@ -18,8 +19,9 @@ Whatever the duals pi >= 0, Lagrangian duality bounds every plan's value by
 
     sum_t pi_t * uavs_required_t + sum_u min(0, least reduced cost of a route of u),
 
-and CP-SAT's proven bound on each pricing problem may stand for its least reduced cost,
-so every iteration gives a bound, even one whose pricing was cut short (the Lagrangian
+and CP-SAT's proven bound on each pricing problem, or the labelling's least over its
+wider set of routes, may stand for its least reduced cost, so every iteration gives a
+bound, even one whose pricing was cut short (the Lagrangian
 bound of column generation: Lübbecke and Desrosiers 2005, "Selected topics in column
 generation", Operations Research 53(6)). Left out, so that it stays a relaxation: the
 Allen dependencies across UAVs beyond the time network, the GCS rules, and any loiter a

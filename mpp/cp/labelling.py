@@ -127,9 +127,9 @@ class Labelling:
         """The least reduced cost of the routes back by ``back_by`` CP units (if given)
         where leg (i, j) costs ``legs[i, j]`` and visiting the k-th task ``tasks[k]``
         (its cost less its dual); None if the labels outgrow `MAX_LABELS` or the
-        ``deadline`` (`time.monotonic`) comes first. While the
-        least is a route with a cycle, the neighbourhoods grow and the labelling runs
-        again (at most `MAX_GROWTH` times)."""
+        ``deadline`` (`time.monotonic`) comes first. While the least is a route with a
+        cycle, the neighbourhoods grow and the labelling runs again (at most
+        `MAX_GROWTH` times)."""
         size = self.size
         cost = np.full((size, size), np.inf)
         for (i, j), value in legs.items():
