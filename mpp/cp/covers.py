@@ -1,8 +1,8 @@
 """Plans from the route relaxation's columns: the cheapest integer choice of routes,
 each UAV's tasks then fixed and the rest (order, timing, profiles, sensors, GCSs) left
 to CP-SAT. A choice no plan can fly (the routes leave out the rules across UAVs) gives
-CP-SAT's infeasible core over the fixed pairs, which is cut from the next choice: a
-logic-based Benders loop (Hooker and Ottosson 2003, "Logic-based Benders
+CP-SAT's infeasible core over the fixed pairs, which is cut from the next choice (the
+choice itself, where no core is proven within `CORE_SECONDS`): a logic-based Benders loop (Hooker and Ottosson 2003, "Logic-based Benders
 decomposition", Mathematical Programming 96).
 """
 
@@ -54,9 +54,7 @@ def route_plan(solver: Solver, columns: ColumnGeneration, objectives: Sequence[s
                               assumptions=list(fixed.values()))
         if result.plan is not None:
             return result
-        core = _core(solver, bounds, fixed, deadline)
-        if not core:
-            return None
+        core = _core(solver, bounds, fixed, deadline) or flown  # no core: this choice
         cuts.append({pair: pair in flown for pair in core})
     return None
 

@@ -11,6 +11,7 @@ import pytest
 from bruteforce import split_clusters
 from random_missions import brute, small_mission
 
+import mpp.cp.covers as covers
 from mpp.cp.columns import Relaxations
 from mpp.cp.covers import route_plan
 from mpp.cp.solve import Solver
@@ -72,3 +73,27 @@ def test_route_plans_are_feasible_within_their_cap_and_no_better_than_brute_forc
         least = min(v[D] for v in vectors
                     if cap is None or v[M] <= values["makespan_h"] * (1 + 1e-9))
         assert values["distance_nm"] >= least * (1 - 1e-6)
+
+
+def test_a_choice_without_a_core_is_cut_alone(monkeypatch):
+    """Where no infeasible core is found in time, the choice itself is cut: the loop
+    goes on to other choices, never the same one twice (a mission whose cheapest
+    choices cannot be flown)."""
+    monkeypatch.setattr(covers, "_core", lambda *args: [])
+    _, instance, _ = small_mission(random.Random("covers:3"), 800)
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    relaxations.bounds(["distance_nm"])
+    choices = []
+    choose = relaxations.columns.cover
+
+    def spy(*args, **kwargs):
+        choice = choose(*args, **kwargs)
+        choices.append(None if choice is None else frozenset(choice.items()))
+        return choice
+
+    monkeypatch.setattr(relaxations.columns, "cover", spy)
+    _plan(solver, relaxations)
+    tried = [c for c in choices if c is not None]
+    assert len(tried) >= 2
+    assert len(set(tried)) == len(tried)
