@@ -99,6 +99,25 @@ def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
     return routes
 
 
+def route_costs(relaxation: RoutingLP, rules: RouteRules, name: str,
+                duals: Sequence[float] | None = None
+                ) -> tuple[dict[tuple[int, int], float], list[float]]:
+    """What each of ``rules``' legs and tasks costs a route in ``name`` (as the routing
+    relaxation: the leg at its cheapest), each task less its dual if ``duals`` are
+    given."""
+    u = rules.u
+    legs = {leg: relaxation.cheapest[u, *leg][name] for leg in rules.least}
+    tasks = [relaxation.task_cost[t, u][name] - (0.0 if duals is None else duals[t])
+             for t in rules.tasks]
+    return legs, tasks
+
+
+def _enters(value: float, reduced: float) -> bool:
+    """Whether a route of cost ``value`` and ``reduced`` cost (less every dual it meets)
+    would enter the master: negative beyond the LP's tolerance."""
+    return reduced < -1e-6 * max(1.0, value)
+
+
 class _Pricing:
     """UAV u's pricing problem: its routes as a CP-SAT circuit under its `RouteRules`;
     the objective is set per call from the duals."""
@@ -146,13 +165,11 @@ class _Pricing:
 
     def _terms(self, name: str, duals: Sequence[float] | None = None
                ) -> list[tuple[float, cp_model.IntVar]]:
-        """What each leg and task costs the route in ``name`` (as the routing relaxation),
-        less the task's dual if ``duals`` are given."""
-        relax, u = self.relaxation, self.u
-        terms = [(relax.cheapest[u, i, j][name], lit) for (i, j), lit in self.legs.items()]
-        for t, v in zip(self.tasks, self.visit, strict=True):
-            terms.append((relax.task_cost[t, u][name] - (0.0 if duals is None else duals[t]), v))
-        return terms
+        """What each leg and task costs the route in ``name`` (`route_costs`), less the
+        task's dual if ``duals`` are given."""
+        legs, tasks = route_costs(self.relaxation, self.rules, name, duals)
+        return [(legs[leg], lit) for leg, lit in self.legs.items()] + list(
+            zip(tasks, self.visit, strict=True))
 
     def price(self, name: str, duals: Sequence[float], once: float, effort: float,
               seconds: float, back_by: int | None = None) -> Answer:
@@ -207,7 +224,7 @@ class _Routes(cp_model.CpSolverSolutionCallback):
         tasks = frozenset(t for t, v in zip(self.pricing.tasks, self.pricing.visit, strict=True)
                           if self.boolean_value(v))
         value = sum(c for c, lit in self.costs if self.boolean_value(lit))
-        if value - sum(self.duals[t] for t in tasks) - self.once < -1e-6 * max(1.0, value):
+        if _enters(value, value - sum(self.duals[t] for t in tasks) - self.once):
             self.routes.append((tasks, value, self.value(self.pricing.back)))
             if self.quick and len(self.routes) >= ROUTES_PER_SOLVE:
                 self.enough = True
@@ -420,17 +437,16 @@ class ColumnGeneration:
         labelling = self._labelling_of(u)
         if labelling is None:
             return None
-        rules, relax = labelling.rules, self.relaxation
-        legs = {leg: relax.cheapest[u, *leg][name] for leg in rules.least}
-        tasks = [relax.task_cost[t, u][name] - duals[t] for t in rules.tasks]
-        priced = labelling.price(legs, tasks, back_by, deadline)
+        rules = labelling.rules
+        priced = labelling.price(*route_costs(self.relaxation, rules, name, duals), back_by,
+                                 deadline)
         if priced is None:
             return None
         routes = []
         for path, reduced, back in priced.routes:
             flown = frozenset(rules.tasks[k] for k in path)
             value = reduced + sum(duals[t] for t in flown)
-            if reduced - once < -1e-6 * max(1.0, value):
+            if _enters(value, reduced - once):
                 routes.append(Route(u, flown, {name: value}, back))
         return priced.least, routes[:ROUTES_PER_SOLVE]
 

@@ -2,8 +2,9 @@
 each UAV's tasks then fixed and the rest (order, timing, profiles, sensors, GCSs) left
 to CP-SAT. A choice no plan can fly (the routes leave out the rules across UAVs) gives
 CP-SAT's infeasible core over the fixed pairs, which is cut from the next choice (the
-choice itself, where no core is proven within `CORE_SECONDS`): a logic-based Benders loop (Hooker and Ottosson 2003, "Logic-based Benders
-decomposition", Mathematical Programming 96).
+choice itself, where no core is proven within `CORE_SECONDS`): a logic-based Benders
+loop (Hooker and Ottosson 2003, "Logic-based Benders decomposition", Mathematical
+Programming 96).
 """
 
 from __future__ import annotations
