@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -163,6 +164,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     args = parser.parse_args(argv)
     args.argv = None if argv is None else list(argv)[1:]
+    _print_progress("mpp.mobb")
     try:
         return args.run(args)
     except InfeasibleError as exc:  # a well-formed mission without a plan: say why
@@ -272,6 +274,21 @@ def _front(args: argparse.Namespace) -> int:
         save_front(args.output, front, instance, force=True)
         print(f"front written to {args.output}", file=sys.stderr)
     return EXIT_OK
+
+
+class _StderrLines(logging.Handler):
+    """Log records as indented progress lines on the current ``sys.stderr``."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        print(f"  {self.format(record)}", file=sys.stderr, flush=True)
+
+
+def _print_progress(logger: str) -> None:
+    """Print ``logger``'s INFO records (the exact front's certificate steps) on stderr."""
+    log = logging.getLogger(logger)
+    if not any(isinstance(h, _StderrLines) for h in log.handlers):
+        log.addHandler(_StderrLines())
+    log.setLevel(logging.INFO)
 
 
 def _exact(instance: Instance, objectives: tuple[str, ...], args: argparse.Namespace):

@@ -224,3 +224,15 @@ def test_bad_output_files_are_refused_before_any_work(files, tmp_path, capsys, c
         one_line_error(err)
         assert message in err
     assert (tmp_path / "dir").is_dir() and not any((tmp_path / "dir").iterdir())
+
+
+def test_the_certificate_steps_print_once_as_progress_lines(files, capsys):
+    """After a command (twice: the handler is not added again), what the exact front
+    logs on ``mpp.mobb`` prints as one indented stderr line per record."""
+    import logging
+
+    assert main(["validate", files[0]]) == 0
+    assert main(["validate", files[0]]) == 0
+    capsys.readouterr()
+    logging.getLogger("mpp.mobb").info("relaxation: distance_nm >= %.6g", 1.5)
+    assert capsys.readouterr().err == "  relaxation: distance_nm >= 1.5\n"

@@ -18,11 +18,14 @@ All bounds are CP integer values, so ties and steps are exact; each point's repo
 vector is `evaluate`'s. Each finished solve also gives a lower bound ("no plan under
 these bounds has f_1 below LB"); together with the ideal point they form a lower bound
 set, from which `mpp.mobb.region.certified_gap` bounds how far any plan can be better than the front
-returned: the certificate of a front cut short by the time limit.
+returned: the certificate of a front cut short by the time limit. Each step of that
+certificate (a relaxation's bound, a plan flown from its routes) is logged at INFO on
+``mpp.mobb``: the command line prints them as progress.
 """
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -40,6 +43,8 @@ from mpp.evaluate import evaluate
 from mpp.front import Front, nondominated
 from mpp.mobb.region import INF, LowerBoundSet, cap_to_lift, certified_gap, inside, split
 from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
+
+log = logging.getLogger("mpp.mobb")
 
 TIE_TOLERANCE = 1e-4
 """Relative step of the epsilon bound below a point (see `_below`)."""
@@ -267,7 +272,11 @@ class _Search:
         under makespan caps (`lift_by_makespan`); until ``deadline``."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
+        began = time.monotonic()
         bounds = relaxations.bounds(self.objectives, _left(deadline))
+        for name, value in bounds.items():
+            log.info("relaxation: %s >= %.6g over every plan (%.1f s)", name, value,
+                     time.monotonic() - began)
         for i, name in enumerate(self.objectives):
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
@@ -284,9 +293,14 @@ class _Search:
         if self.budget_spent():
             return None
         self.subsolves += 1
-        until = time.monotonic() + min(PLAN_SECONDS, _left(deadline))
+        began = time.monotonic()
         result = route_plan(self.solver, relaxations.columns, self.objectives, bounds,
-                            until, self.workers)
+                            began + min(PLAN_SECONDS, _left(deadline)), self.workers)
+        where = "".join(f" with {n} <= {b * self.solver.mission.unit[n]:.6g}"
+                        for n, b in bounds.items())
+        log.info("routes flown%s: %s (%.1f s)", where, "no plan" if result is None else
+                 ", ".join(f"{n}={result.objectives[n]:.6g}" for n in self.objectives),
+                 time.monotonic() - began)
         if result is None or (key := self.key(result)) in self.found:
             return None
         self.found[key] = result
@@ -312,7 +326,10 @@ class _Search:
             if cap is None:
                 return
             tried.add(cap)
+            began = time.monotonic()
             first = relaxations.bound_by_makespan(self.objectives[0], cap, _left(deadline))
+            log.info("relaxation: %s >= %.6g with makespan_h <= %.6g (%.1f s)",
+                     self.objectives[0], first, cap, time.monotonic() - began)
             if first <= self.ideal[0]:
                 futile = cap
             self.statements.append(((None, cap), first))
@@ -427,6 +444,9 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
             search.run()
             search.deadline, search.max_subsolves = solves_until, max_subsolves
             if not search.proven:
+                log.info("sweep cut short after %d sub-solve%s (%.1f s), %d points",
+                         search.subsolves, "s" * (search.subsolves != 1),
+                         time.monotonic() - began, len(search.found))
                 search.extremes()
         if not search.proven:
             search.relax(deadline)

@@ -1,5 +1,6 @@
 """The exact front equals a brute-force front built on evaluate, on tiny instances."""
 
+import math
 from pathlib import Path
 
 import pytest
@@ -229,3 +230,29 @@ def test_a_cut_plan_is_dropped_whichever_of_two_comes_first(monkeypatch):
     search.unrefined.add((1000, 50))  # as if it had come from a cut stage
     search.solve(CASES[0][1], {})  # (1000, 44) beats the cut (1000, 50): dropped
     assert list(search.found) == [(1000, 40), (1000, 44)] and search.stage_effort == 8 * effort
+
+
+def test_the_logged_certificate_steps_hold_for_the_brute_force_front(caplog):
+    """Cut after its two extreme solves, `split_clusters`' run logs its steps on
+    ``mpp.mobb``: the sweep cut short (one sub-solve, the other kept for the makespan
+    extreme), the relaxation's bound over every plan and under makespan caps. Every
+    logged bound holds for each brute-force point it speaks of, and the one over every
+    plan is the certificate's ideal point."""
+    import logging
+    import re
+
+    instance = split_clusters()
+    objectives = ("distance_nm", "makespan_h")
+    with caplog.at_level(logging.INFO, logger="mpp.mobb"):
+        cut = exact_front(instance, objectives, max_subsolves=2)
+    lines = [r.getMessage() for r in caplog.records if r.name == "mpp.mobb"]
+    assert any(line.startswith("sweep cut short after 1 sub-solve (") for line in lines)
+    stated = [(float(b), float(cap) if cap else math.inf) for b, cap in re.findall(
+        r"^relaxation: distance_nm >= (\S+) (?:over every plan|with makespan_h <= (\S+))",
+        "\n".join(lines), re.M)]
+    assert len(stated) >= 2 and any(cap < math.inf for _, cap in stated)
+    brute = brute_front(instance, objectives)
+    for bound, cap in stated:
+        assert all(d >= bound * (1 - 1e-5) for d, m in brute if m <= cap), (bound, cap)
+    assert min(c[0] for c in cut.stats["lower_bounds"]) == pytest.approx(
+        max(b for b, cap in stated if cap == math.inf), rel=1e-5)
