@@ -392,10 +392,12 @@ PLAN_SECONDS = 10.0
 EXTREME_SHARE = 0.1
 """Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""
 
-RELAXATION_SHARE = 0.25
+RELAXATION_SHARE = 0.4
 """Share of a bounded run's time kept for the routing and route relaxations after an
 unfinished enumeration (`_Search.relax`): the route relaxation's column generation
-takes about 16 s at 18 tasks and 93 s at 25 (`docs/benchmarks.md`)."""
+takes 3-17 s at 18 tasks and 22-143 s at 25 when started from the sweep's plans; with a
+quarter it did not always finish at 25 (`docs/benchmarks.md`, "Where the 25-task gap
+comes from")."""
 
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
