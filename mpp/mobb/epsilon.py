@@ -274,9 +274,9 @@ class _Search:
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
         bounds = relaxations.bounds(self.objectives, _left(deadline))
-        for name, value in bounds.items():
-            log.info("relaxation: %s >= %.6g over every plan (%.1f s)", name, value,
-                     time.monotonic() - began)
+        if bounds:
+            log.info("relaxation: %s over every plan (%.1f s)", ", ".join(
+                f"{n} >= {v:.6g}" for n, v in bounds.items()), time.monotonic() - began)
         for i, name in enumerate(self.objectives):
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
