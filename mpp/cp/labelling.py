@@ -282,7 +282,7 @@ class Labelling:
 def _dominance(keys: np.ndarray, memory: np.ndarray, other: np.ndarray,
                other_memory: np.ndarray) -> np.ndarray:
     """``over[a, b]``: label a (``keys``, ``memory``) dominates label b of ``other``."""
-    over = (other_memory[None, :] & ~memory[:, None]) == 0
+    over = (memory[:, None] & ~other_memory[None, :]) == 0
     for c in range(keys.shape[1]):
         over &= keys[:, None, c] <= other[None, :, c]
     return over

@@ -73,6 +73,22 @@ def test_neighbourhoods_grow_until_the_least_route_is_elementary(monkeypatch):
     assert sorted(path) == [0, 1] and reduced == pytest.approx(-7.0) and back == 30
 
 
+def test_a_label_that_remembers_more_does_not_dominate_one_that_forgot_by_hand():
+    """Tasks 0 and 1 at -11 and -10, task 2 at -1, legs of 10 units at 1 but 1 -> 0 at 50,
+    task 1 open until 15 only; task 2 remembers task 0 but not task 1. At task 2 the
+    label 0, 2 (-10, remembering {0, 2}) is better in every number than 1, 2 (-9,
+    remembering {2}), but only the latter may go on to task 0: the route 1, 2, 0 (-18)
+    is the least, which a label with the larger memory must not prune."""
+    rules = _rules((0, 0, 0), (1000, 15, 1000))
+    legs = dict.fromkeys(rules.least, 1.0)
+    legs[2, 1] = 50.0  # nodes are tasks + 1
+    priced = Labelling(rules)
+    priced.near[1:] = [0b001, 0b010, 0b101]
+    result = priced.price(legs, [-11.0, -10.0, -1.0])
+    assert result.least == pytest.approx(-18.0)
+    assert result.routes[0][0] == (1, 2, 0)
+
+
 def _pricings(seed: str):
     """A random mission's column generation, its flyers and random task duals."""
     rng = random.Random(seed)
