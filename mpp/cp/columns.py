@@ -3,7 +3,8 @@ single-UAV routes, tighter than the flows of `mpp.cp.relaxation`.
 
 A plan is a set of routes, one per flying UAV, each task in ``uavs_required`` of them.
 The master LP takes routes fractionally: each task covered at least ``uavs_required``
-times, each UAV's routes summing to at most one. Its columns come from one pricing
+times, each UAV's routes summing to at most one, and no more UAVs flying than the GCSs
+can control (`mpp.cp.hall`: rows over sets of UAVs). Its columns come from one pricing
 problem per UAV (`mpp.cp.route_rules`), solved by CP-SAT, or by the ng-route labelling
 (`mpp.cp.labelling`) once CP-SAT's quick solves for that UAV run out of effort: the
 route of least reduced cost (its legs at their cheapest and its tasks as in the routing
@@ -15,17 +16,19 @@ relaxation, less the tasks' duals) among those that keep
   fuel, and its autonomy again, spent as in the routing relaxation;
 - its vehicle dependencies: a same-UAV pair both or neither, a different-UAV pair not both.
 
-Whatever the duals pi >= 0, Lagrangian duality bounds every plan's value by
+Whatever the duals pi >= 0 of the tasks and rho <= 0 of the GCS rows, Lagrangian
+duality bounds every plan's value by
 
-    sum_t pi_t * uavs_required_t + sum_u min(0, least reduced cost of a route of u),
+    sum_t pi_t * uavs_required_t + sum_r rho_r * most_r
+        + sum_u min(0, least reduced cost of a route of u - sum_{r containing u} rho_r),
 
 and CP-SAT's proven bound on each pricing problem, or the labelling's least over its
 wider set of routes, may stand for its least reduced cost, so every iteration gives a
-bound, even one whose pricing was cut short (the Lagrangian
-bound of column generation: Lübbecke and Desrosiers 2005, "Selected topics in column
-generation", Operations Research 53(6)). Left out, so that it stays a relaxation: the
-Allen dependencies across UAVs beyond the time network, the GCS rules, and any loiter a
-route's timing forces beyond what the time network forces on each leg alone. Every
+bound, even one whose pricing was cut short (the Lagrangian bound of column generation:
+Lübbecke and Desrosiers 2005, "Selected topics in column generation", Operations
+Research 53(6)). Left out, so that it stays a relaxation: the Allen dependencies across
+UAVs beyond the time network, the GCSs' coverage of each route's tasks, and any loiter
+a route's timing forces beyond what the time network forces on each leg alone. Every
 time and value is rounded towards the relaxation (a leg's least time floored, less a CP
 unit; costs floored in `COST_SCALE` units).
 """
@@ -42,6 +45,7 @@ from ortools.linear_solver import pywraplp
 from ortools.sat.python import cp_model
 
 from mpp.cp.floors import SUMMED
+from mpp.cp.hall import gcs_limits
 from mpp.cp.labelling import MAX_TASKS, Labelling
 from mpp.cp.model import DEPOT, MissionModel
 from mpp.cp.relaxation import BOUND_DERATE, RoutingLP
@@ -274,6 +278,8 @@ class ColumnGeneration:
         lp = pywraplp.Solver.CreateSolver("GLOP")
         cover = [lp.Constraint(r, lp.infinity()) for r in required]
         once = {u: lp.Constraint(-lp.infinity(), 1.0) for u in self.flyers}
+        limits = gcs_limits(mission)
+        hall = [lp.Constraint(-lp.infinity(), most) for _, most in limits]
         objective = lp.Objective()
         objective.SetMinimization()
         for row, penalty in zip(cover, self._penalties(name), strict=True):
@@ -295,6 +301,9 @@ class ColumnGeneration:
             for t in route.tasks:
                 cover[t].SetCoefficient(var, 1.0)
             once[route.u].SetCoefficient(var, 1.0)
+            for row, (members, _) in zip(hall, limits, strict=True):
+                if route.u in members:
+                    row.SetCoefficient(var, 1.0)
             objective.SetCoefficient(var, route.values[name])
             return True
 
@@ -308,9 +317,13 @@ class ColumnGeneration:
                 break
             master = objective.Value()
             duals = [max(0.0, row.dual_value()) for row in cover]
-            bound, found = self._price(name, duals, {u: row.dual_value()
+            capacity = [min(0.0, row.dual_value()) for row in hall]
+            charge = {u: -sum(d for d, (members, _) in zip(capacity, limits, strict=True)
+                              if u in members) for u in self.flyers}
+            bound, found = self._price(name, duals, {u: row.dual_value() - charge[u]
                                                      for u, row in once.items()},
-                                       deadline, back_by)
+                                       deadline, back_by, charge)
+            bound += sum(d * most for d, (_, most) in zip(capacity, limits, strict=True))
             best = max(best, bound * (1 - BOUND_DERATE))
             self.routes += found
             changed = [add(route) for route in found]  # all added, not just the first
@@ -344,6 +357,8 @@ class ColumnGeneration:
                       == task.uavs_required)
         for u in self.flyers:
             model.add(sum(v for (w, _), v in pick.items() if w == u) <= 1)
+        for members, most in gcs_limits(mission):
+            model.add(sum(v for (w, _), v in pick.items() if w in members) <= most)
         for cut in cuts:
             model.add(sum(flies(t, u) if on else 1 - flies(t, u)
                           for (t, u), on in cut.items()) <= len(cut) - 1)
@@ -372,10 +387,12 @@ class ColumnGeneration:
         return [1.0 + 2.0 * value for value in dearest]
 
     def _price(self, name: str, duals: list[float], once: dict[int, float],
-               deadline: float, back_by: int | None) -> tuple[float, list]:
-        """The Lagrangian bound of ``duals`` (the tasks') and the routes of negative
-        reduced cost (``once``: the duals of the UAVs' one route each; every route back
-        by ``back_by``). A UAV is priced by CP-SAT, quick solves first and full ones if
+               deadline: float, back_by: int | None, charge: Mapping[int, float]
+               ) -> tuple[float, list]:
+        """The Lagrangian bound of ``duals`` (the tasks'), less the GCS rows' term, and
+        the routes of negative reduced cost (``once``: the dual of each UAV's one route
+        less ``charge``, what the GCS rows charge a route of it; every route back by
+        ``back_by``). A UAV is priced by CP-SAT, quick solves first and full ones if
         these found no column, until a quick solve of its runs out of effort; from then
         on by its labelling, which is exact over a wider set of routes and does not tire
         as CP-SAT's search does. CP-SAT prices it again where its labelling gives up,
@@ -420,7 +437,7 @@ class ColumnGeneration:
                     found += answer.routes
                 if found:
                     break
-        return base + sum(min(0.0, b) for b in least.values()), found
+        return base + sum(min(0.0, b + charge[u]) for u, b in least.items()), found
 
     def _labelling_of(self, u: int) -> Labelling | None:
         """UAV u's labelling, None if it has too many tasks for one."""

@@ -8,7 +8,8 @@ least the sum over the tours of what each leg costs at the least (its cheapest p
 plus the loiter the time network forces on it) and what each task costs its UAV. The
 LP relaxes the tours to flows: per UAV, flow in = flow out = ``x[t, u]`` at each task
 node and ``fly[u]`` at the base; each task is flown by ``uavs_required`` UAVs; the
-vehicle dependencies hold; each UAV's autonomy, range and fuel bound its flow. Subtour
+vehicle dependencies hold; the GCSs' capacities limit how many UAVs fly
+(`mpp.cp.hall`); each UAV's autonomy, range and fuel bound its flow. Subtour
 cuts (a set of task nodes without the base is entered at least ``x[t, u]`` times for
 each t in it) are added round by round from the minimum cuts of each UAV's flow
 (OR-Tools' max flow), the classic separation of the travelling salesman LP (Dantzig,
@@ -31,6 +32,7 @@ from ortools.graph.python import max_flow
 from ortools.linear_solver import pywraplp
 
 from mpp.cp.floors import SUMMED, leg_values, task_values
+from mpp.cp.hall import gcs_limits
 from mpp.cp.model import DEPOT, MissionModel
 
 BOUND_DERATE = 1e-6
@@ -90,6 +92,8 @@ class RoutingLP:
                 spent = [(self.cheapest[key][name], self.y[key]) for key in self.arcs_of[u]]
                 spent += [(self.task_cost[t, u][name], self.x[t, u]) for t in tasks]
                 self._row(-math.inf, 0.0, [*spent, (-limit * (1 + 1e-6), fly[u])])
+        for members, most in gcs_limits(mission):
+            self._row(-math.inf, most, [(1.0, fly[u]) for u in members])
         for dep in inst.dependencies:
             if dep.type not in ("same_uav", "diff_uav"):
                 continue
