@@ -45,7 +45,6 @@ from ortools.linear_solver import pywraplp
 from ortools.sat.python import cp_model
 
 from mpp.cp.floors import SUMMED
-from mpp.cp.hall import gcs_limits
 from mpp.cp.labelling import MAX_TASKS, Labelling
 from mpp.cp.model import DEPOT, MissionModel
 from mpp.cp.relaxation import BOUND_DERATE, RoutingLP
@@ -278,7 +277,7 @@ class ColumnGeneration:
         lp = pywraplp.Solver.CreateSolver("GLOP")
         cover = [lp.Constraint(r, lp.infinity()) for r in required]
         once = {u: lp.Constraint(-lp.infinity(), 1.0) for u in self.flyers}
-        limits = gcs_limits(mission)
+        limits = self.relaxation.gcs_limits
         hall = [lp.Constraint(-lp.infinity(), most) for _, most in limits]
         objective = lp.Objective()
         objective.SetMinimization()
@@ -357,7 +356,7 @@ class ColumnGeneration:
                       == task.uavs_required)
         for u in self.flyers:
             model.add(sum(v for (w, _), v in pick.items() if w == u) <= 1)
-        for members, most in gcs_limits(mission):
+        for members, most in self.relaxation.gcs_limits:
             model.add(sum(v for (w, _), v in pick.items() if w in members) <= most)
         for cut in cuts:
             model.add(sum(flies(t, u) if on else 1 - flies(t, u)

@@ -50,6 +50,9 @@ class RoutingLP:
 
     def __init__(self, mission: MissionModel) -> None:
         self.mission = mission
+        self.gcs_limits = gcs_limits(mission)
+        """The sets of UAVs the GCSs' capacities limit (`mpp.cp.hall`), shared with the
+        route relaxation."""
         inst = mission.instance
         lp = pywraplp.Solver.CreateSolver("GLOP")
         # each round adds rows to a solved LP: its basis stays dual feasible
@@ -92,7 +95,7 @@ class RoutingLP:
                 spent = [(self.cheapest[key][name], self.y[key]) for key in self.arcs_of[u]]
                 spent += [(self.task_cost[t, u][name], self.x[t, u]) for t in tasks]
                 self._row(-math.inf, 0.0, [*spent, (-limit * (1 + 1e-6), fly[u])])
-        for members, most in gcs_limits(mission):
+        for members, most in self.gcs_limits:
             self._row(-math.inf, most, [(1.0, fly[u]) for u in members])
         for dep in inst.dependencies:
             if dep.type not in ("same_uav", "diff_uav"):
