@@ -68,10 +68,10 @@ PRICING_THREADS = 2
 """Pricing problems solved side by side (CP-SAT releases the GIL while it solves)."""
 
 MAX_ITERATIONS = 500
+"""Master LP solves at most."""
 
 COVER_SECONDS = 2.0
 """CP-SAT's time for `ColumnGeneration.cover`, the integer choice among the routes."""
-"""Master LP solves at most."""
 
 
 class Route(NamedTuple):
