@@ -3,9 +3,10 @@
 For each of ``--n`` missions drawn by ``tests/random_missions.py`` (mission k from seed
 ``f"{S}:{k}"``): the brute-force optimum of all six objectives against `mpp.optimize`
 (status OPTIMAL, plan passes `evaluate`, value within 1e-6 relative + 1e-9, bound not
-above the optimum), the brute-force fronts of two objective pairs against
-`mpp.exact_front` (1e-3 relative, as tests/mobb/test_exact_front.py), and infeasibility
-both ways. Every mismatching mission is written to ``--out``/<k>.json with both answers.
+above the optimum), the brute-force fronts of two objective pairs (and, on every fourth
+mission, of the distance/makespan/fuel triple) against `mpp.exact_front` (1e-3
+relative, as tests/mobb/test_exact_front.py), and infeasibility both ways. Every
+mismatching mission is written to ``--out``/<k>.json with both answers.
 
     python scripts/crosscheck.py --n 200 --seed 1 [--minutes 35]
     python scripts/crosscheck.py --minimise /tmp/crosscheck/17.json   # smallest repro
@@ -39,12 +40,14 @@ from mpp.errors import InstanceError  # noqa: E402
 from mpp.io import instance_from_dict  # noqa: E402
 
 PAIRS = (("distance_nm", "makespan_h"), ("fuel_kg", "makespan_h"), ("cost", "uavs"))
+TRIPLE = ("distance_nm", "makespan_h", "fuel_kg")
 
 
-def pairs_for(k: int) -> list[tuple[str, str]]:
-    """The two objective pairs of mission k: distance/makespan and, alternately,
-    fuel/makespan or cost/uavs."""
-    return [PAIRS[0], PAIRS[1 + k % 2]]
+def fronts_for(k: int) -> list[tuple[str, ...]]:
+    """The fronts checked on mission k: distance/makespan, alternately fuel/makespan or
+    cost/uavs, and on every fourth mission the distance/makespan/fuel triple (the
+    enumeration by local upper bounds, `mpp.mobb.epsilon`)."""
+    return [PAIRS[0], PAIRS[1 + k % 2]] + ([TRIPLE] if k % 4 == 0 else [])
 
 
 def check_mission(k: int, seed: str, limit: int, fronts: bool) -> dict:
@@ -55,8 +58,8 @@ def check_mission(k: int, seed: str, limit: int, fronts: bool) -> dict:
     brute_s = time.perf_counter() - began
     problems = check_optima(instance, reference)
     if fronts:
-        for pair in pairs_for(k):
-            problems += check_front(instance, reference, pair)
+        for objectives in fronts_for(k):
+            problems += check_front(instance, reference, objectives)
     if reference.suspicious:
         problems.append({"check": "brute", "why": "brute force disagrees with evaluate",
                          "details": reference.suspicious[:10]})

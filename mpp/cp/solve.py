@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from enum import Enum
 
@@ -55,6 +55,9 @@ class Result:
     def objectives(self) -> Mapping[str, float] | None:
         return self.evaluation.objectives if self.evaluation else None
 
+
+POLISH_SOLVES = 20
+"""Other sets of legs `Solver.polish` tries at most within the resolution of an optimum."""
 
 MIN_STAGE_SECONDS = 1.0
 """The least time a capped later stage gets (see `Solver.solve`)."""
@@ -244,6 +247,63 @@ class Solver:
         return Result(st, objective, plan, verdict, verdict.objectives[first], bound,
                       FrozenMap(values), seconds)
 
+    def polish(self, result: Result, bounds: Mapping[str, int] | None = None, *,
+               time_limit: float | None = None) -> Result:
+        """The plan best in true value among those whose CP value is within the model's
+        resolution of ``result``'s (a proven optimum of one objective under CP-unit
+        ``bounds``): CP values round each leg, so the CP optimum may be another plan
+        than the true one, by at most the resolution (docs/exact.md). Each other set of
+        legs in that band is found by CP-SAT (a no-good for each one seen), decoded and
+        evaluated, `POLISH_SOLVES` at most, for as long as the proof took at most,
+        within ``time_limit``, with one CP-SAT worker (the band's problems are small
+        feasibility ones); ``result`` if none is better."""
+        (name,), mm = result.objective, self.mission
+        if result.status != Status.OPTIMAL or mm.resolution_units(name) == 0:
+            return result
+        began = time.perf_counter()
+        time_limit = result.seconds if time_limit is None else min(result.seconds, time_limit)
+        model = mm.model.clone()
+        for n, limit in (bounds or {}).items():
+            model.add(mm.objective[n] <= limit)
+        model.add(mm.objective[name] <= result.cp_values[name] + mm.resolution_units(name))
+        solver = cp_model.CpSolver()
+        configure(solver, 1)
+        best, plan = result, result.plan
+        for _ in range(POLISH_SOLVES):
+            on = set(self._legs(plan))
+            model.add(weighted([(-1 if (a.u, a.i, a.j, a.profile) in on else 1, a.literal)
+                                for a in mm.arcs]) >= 1 - len(on))  # not these legs again
+            left = time_limit - (time.perf_counter() - began)
+            if left <= 0:
+                break
+            solver.parameters.max_time_in_seconds = left
+            if solver.solve(model) not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+                break
+            plan = self._decode(solver, (name,), tuple(bounds or ()))
+            verdict = evaluate(self.instance, plan)
+            if verdict.feasible and verdict.objectives[name] < best.value:
+                best = replace(best, plan=plan, evaluation=verdict,
+                               value=verdict.objectives[name], cp_values=FrozenMap(
+                                   {n: int(solver.value(e)) for n, e in mm.objective.items()}))
+        return replace(best, seconds=result.seconds + time.perf_counter() - began)
+
+    def _legs(self, plan: Plan) -> Iterator[tuple[int, int, int, str]]:
+        """The legs ``plan`` flies as the model's arcs: (UAV, from node, to node,
+        profile); a UAV with a task the model does not give it flies none."""
+        mm, inst = self.mission, self.instance
+        for u, uav in enumerate(inst.uavs):
+            up = plan.uavs.get(uav.id)
+            if up is None or not up.sequence:
+                continue
+            node_of = {t: k + 1 for k, t in enumerate(mm.nodes[u])}
+            nodes = [node_of.get(inst.task_index[tid]) for tid in up.sequence]
+            if None in nodes:
+                continue
+            profiles = [plan.tasks[tid].uavs[uav.id].profile for tid in up.sequence]
+            for i, j, p in zip([DEPOT, *nodes], [*nodes, DEPOT],
+                               [*profiles, up.return_profile], strict=True):
+                yield u, i, j, p  # type: ignore[misc]
+
     # ------------------------------------------------------------------ decode
     def _decode(self, solver: cp_model.CpSolver | _Solution, objectives: Sequence[str] = (),
                 bounded: Sequence[str] = ()) -> Plan:
@@ -328,22 +388,13 @@ class Solver:
         if mm.symmetry_breaking:
             plan = canonical(inst, plan)
         decisions: list[tuple[cp_model.IntVar, bool]] = []
-        on: set[tuple[int, int, int, str]] = set()
         for u, uav in enumerate(inst.uavs):
             up = plan.uavs.get(uav.id)
             flying = up is not None and bool(up.sequence)
             decisions.append((mm.fly[u], flying))
-            node_of = {t: k + 1 for k, t in enumerate(mm.nodes[u])}
-            if flying:
-                nodes = [node_of.get(inst.task_index[tid]) for tid in up.sequence]
-                if None in nodes:
-                    continue
-                profiles = [plan.tasks[tid].uavs[uav.id].profile for tid in up.sequence]
-                legs = zip([DEPOT, *nodes], [*nodes, DEPOT], [*profiles, up.return_profile],
-                           strict=True)
-                on |= {(u, i, j, p) for i, j, p in legs}  # type: ignore[misc]
             decisions += [(mm.gcs[u, g], flying and inst.gcss[g].id == up.gcs)
                           for g in mm.uav_gcss[u]]
+        on = set(self._legs(plan))
         performs = {(inst.task_index[tid], inst.uav_index[uid])
                     for tid, tp in plan.tasks.items() for uid in tp.uavs}
         decisions += [(v, key in performs) for key, v in mm.x.items()]
@@ -371,6 +422,8 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
              hint: Plan | None = None, on_solution: OnSolution | None = None) -> Result:
     """The best plan for ``objective`` (a name or a lexicographic list of names), with
     every objective in ``bounds`` at most its value; the plan is checked by `evaluate`.
+    A proven optimum of one objective is polished (`Solver.polish`): the best true value
+    among the plans within the model's resolution of it.
     Without a ``hint``, the regret-insertion plan for the first objective is the hint.
     ``time_limit`` covers building the hint and the model too. ``on_solution(seconds,
     value)`` is called at each CP-SAT solution of the first objective (seconds since the
@@ -391,6 +444,9 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
         time_limit = max(0.01, time_limit - (time.perf_counter() - began))
     result = solver.solve(names, units, time_limit=time_limit, workers=workers, hint=hint,
                           complete_hint=True, on_solution=on_solution)
+    if len(names) == 1:
+        left = None if time_limit is None else time_limit - result.seconds
+        result = solver.polish(result, units, time_limit=left)
     if result.status == Status.INFEASIBLE and not bounds:
         explain_infeasibility(instance, time_limit=time_limit)
     return result

@@ -13,8 +13,9 @@ import random
 from pathlib import Path
 
 import pytest
-from random_missions import brute, check_front, check_optima, small_mission
+from random_missions import brute, check_front, check_optima, close, small_mission
 
+from mpp.cp.solve import Solver, Status
 from mpp.io import instance_from_dict
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "crosscheck"
@@ -140,6 +141,20 @@ flies home' bound takes the direct 50 NM home from X (>= 1.217 h), so CP-SAT pro
 1.215 optimal and may return the plan where u2 flies E2 (makespan 1.216; with one
 worker it does)."""
 
+ORDER_TIE = {  # found by crosscheck (seed s7, mission 49), minimised
+    "format": "mpp-instance/1", "name": "order_tie",
+    "uavs": [{"id": "u1", "type": "UCAV", "base": [-3.3417, 40.3152], "fuel_kg": 9000.0},
+             {"id": "u2", "type": "UCAV", "base": [-3.3625, 39.6738], "fuel_kg": 9000.0,
+              "range_nm": 160.4}],
+    "gcss": [{"id": "g2", "position": [-2.8566, 40.0414], "max_uavs": 3,
+              "types": ["URAV", "MALE", "HALE", "UCAV"], "coverage_nm": 300.0}],
+    "tasks": [{"id": "t2", "kind": "TP", "geometry": _pt(-3.3326, 39.7374), "duration_h": 0.377},
+              {"id": "t3", "kind": "ES", "window": [0.571, 1.042],
+               "geometry": _line((-3.5304, 39.419), (-3.464, 39.3366))}],
+}
+"""u2 flies t2 then t3, or t3 then t2: their costs differ by 3.7e-6 relative, less than
+the CP model's resolution, and with 8 workers CP-SAT proved the dearer order optimal."""
+
 REPRODUCERS = {
     "retime_cap": (RETIME_CAP, ("flight_time_h",)),
     "nfz_coverage": (NFZ_COVERAGE, ("distance_nm",)),
@@ -171,3 +186,24 @@ def test_front_keeps_a_chain_of_near_tied_points(name):
     problems = check_front(instance, brute(instance), ("distance_nm", "makespan_h"),
                            time_limit=None, workers=1)
     assert not problems, _show(problems)
+
+
+def test_polish_finds_the_true_optimum_within_the_resolution():
+    """`Solver.polish` turns a CP optimum into the truly best plan of its band: here the
+    dearer of ORDER_TIE's two orders, proven optimal among the plans that fly its legs
+    (assumptions), becomes the brute force's optimum."""
+    instance = instance_from_dict(ORDER_TIE)
+    reference = brute(instance)
+    solver = Solver(instance)
+    mm = solver.mission
+    dearer = solver.solve(["cost"], workers=1, assumptions=[
+        a.literal for a in mm.arcs
+        if (instance.uavs[a.u].id, a.i, a.j) == ("u2", 0, 1 + mm.nodes[a.u].index(1))
+        and a.profile == "fast"])
+    assert dearer.status == Status.OPTIMAL
+    assert dearer.plan.uavs["u2"].sequence == ("t3", "t2")
+    assert not close(dearer.value, reference.optima["cost"])  # the premise: it is dearer
+    polished = solver.polish(dearer)
+    assert polished.plan.uavs["u2"].sequence == ("t2", "t3")
+    assert close(polished.value, reference.optima["cost"])
+    assert polished.bound == dearer.bound
