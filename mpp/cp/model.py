@@ -222,6 +222,24 @@ class MissionModel:
         self._objectives_and_limits()
         if self.symmetry_breaking:
             self._order_interchangeable()
+        self._search_order()
+
+    def _search_order(self) -> None:
+        """Branch on the decisions first, each tried true first: which UAVs fly which
+        tasks, under which GCS, by which legs, profiles and sensors; then on the times,
+        earliest first. With the decisions fixed, the LP over the times bounds the
+        flight-time objectives exactly. Without the order CP-SAT sometimes branched on
+        times with the legs open: on a 3-task crosscheck mission it proved a cost optimum
+        in 0.2-0.7 s in most runs and took over 10 s in 1 of 60 (docs/benchmarks.md)."""
+        m = self.model
+        assigned = {x.index for x in self.x.values()}  # a UAV's only sensor is its x
+        sensors = [v for v in self.sensor.values() if v.index not in assigned]
+        decisions = [*self.x.values(), *self.fly, *self.gcs.values(), *self.legs.values(),
+                     *(arc.literal for arc in self.arcs), *sensors]
+        starts = [self.start[t] for t, task in enumerate(self.instance.tasks) if not task.fixed]
+        times = [*starts, *self.departure, *self.return_time, *self.flight_time, self.makespan]
+        m.add_decision_strategy(decisions, cp_model.CHOOSE_FIRST, cp_model.SELECT_MAX_VALUE)
+        m.add_decision_strategy(times, cp_model.CHOOSE_LOWEST_MIN, cp_model.SELECT_MIN_VALUE)
 
     # --------------------------------------------------------------- sequencing
     def _sequencing(self, u: int) -> None:

@@ -27,7 +27,9 @@ KNOWN_BAD_SEEDS = ["pytest:24", "pytest:32"]
 """Seeds that once mismatched (see `test_formerly_bad_seed`)."""
 FRONT_CASES = [("pytest:3", ("distance_nm", "makespan_h")),
                ("pytest:19", ("fuel_kg", "makespan_h")),
-               ("pytest:31", ("cost", "uavs"))]
+               ("pytest:31", ("cost", "uavs")),
+               ("pytest:0", ("distance_nm", "makespan_h", "fuel_kg")),  # 24 brute points
+               ("pytest:31", ("distance_nm", "makespan_h", "fuel_kg"))]  # 15
 
 
 def _mission(seed: str):

@@ -70,3 +70,21 @@ def test_reference_plan_survives_with_every_decision_fixed(name):
     cp = cp_model.CpSolver()
     cp.parameters.num_workers = 1
     assert cp.solve(model) in (cp_model.OPTIMAL, cp_model.FEASIBLE)
+
+
+@pytest.mark.parametrize("objective", ["cost", "distance_nm", "fuel_kg", "makespan_h"])
+def test_the_search_order_alone_proves_the_optimum(objective):
+    """CP-SAT following only the model's search order (one worker, fixed search, so the
+    run is deterministic) proves the optima of a 3-task crosscheck mission on which its
+    default search once took over 120 s; without the order, fixed search left three of
+    these four unproven at the same deterministic limit (docs/benchmarks.md)."""
+    data = Path(__file__).resolve().parents[1] / "data" / "crosscheck" / "search_order_1097.json"
+    mission = MissionModel(load_instance(data))
+    model = mission.model.clone()
+    model.minimize(mission.objective[objective])
+    solver = cp_model.CpSolver()
+    solver.parameters.num_workers = 1
+    solver.parameters.search_branching = cp_model.FIXED_SEARCH
+    solver.parameters.linearization_level = 2
+    solver.parameters.max_deterministic_time = 5.0
+    assert solver.solve(model) == cp_model.OPTIMAL
