@@ -59,6 +59,11 @@ class Result:
 POLISH_SOLVES = 20
 """Other sets of legs `Solver.polish` tries at most within the resolution of an optimum."""
 
+POLISH_EFFORT = 0.25
+"""CP-SAT's deterministic time (about seconds) `Solver.polish` spends at most: a
+deterministic cap, so that its answer does not depend on the machine's load (a band
+solve takes 0.003 on a 3-task mission, 0.04 on 4d, 0.3-0.4 on a 12-task one)."""
+
 MIN_STAGE_SECONDS = 1.0
 """The least time a capped later stage gets (see `Solver.solve`)."""
 
@@ -254,14 +259,13 @@ class Solver:
         ``bounds``): CP values round each leg, so the CP optimum may be another plan
         than the true one, by at most the resolution (docs/exact.md). Each other set of
         legs in that band is found by CP-SAT (a no-good for each one seen), decoded and
-        evaluated, `POLISH_SOLVES` at most, for as long as the proof took at most,
-        within ``time_limit``, with one CP-SAT worker (the band's problems are small
+        evaluated, `POLISH_SOLVES` at most, within `POLISH_EFFORT` and ``time_limit``
+        seconds, with one CP-SAT worker (deterministic; the band's problems are small
         feasibility ones); ``result`` if none is better."""
         (name,), mm = result.objective, self.mission
         if result.status != Status.OPTIMAL or mm.resolution_units(name) == 0:
             return result
-        began = time.perf_counter()
-        time_limit = result.seconds if time_limit is None else min(result.seconds, time_limit)
+        began, effort = time.perf_counter(), POLISH_EFFORT
         model = mm.model.clone()
         for n, limit in (bounds or {}).items():
             model.add(mm.objective[n] <= limit)
@@ -273,11 +277,17 @@ class Solver:
             on = set(self._legs(plan))
             model.add(weighted([(-1 if (a.u, a.i, a.j, a.profile) in on else 1, a.literal)
                                 for a in mm.arcs]) >= 1 - len(on))  # not these legs again
-            left = time_limit - (time.perf_counter() - began)
-            if left <= 0:
+            if time_limit is not None:
+                left = time_limit - (time.perf_counter() - began)
+                if left <= 0:
+                    break
+                solver.parameters.max_time_in_seconds = left
+            if effort <= 0:
                 break
-            solver.parameters.max_time_in_seconds = left
-            if solver.solve(model) not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            solver.parameters.max_deterministic_time = effort
+            status = solver.solve(model)
+            effort -= solver.deterministic_time
+            if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 break
             plan = self._decode(solver, (name,), tuple(bounds or ()))
             verdict = evaluate(self.instance, plan)
