@@ -204,7 +204,7 @@ class Solver:
                 stage_cap = max(MIN_STAGE_SECONDS, stage_effort * solver.wall_time)
             if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
                 break
-            values = {n: int(solver.value(e)) for n, e in mm.objective.items()}
+            values = self._cp_values(solver)
             k += 2 if folded else 1
             kept = _Solution(solver), k
             if status != cp_model.OPTIMAL:
@@ -274,16 +274,14 @@ class Solver:
         configure(solver, 1)
         best, plan = result, result.plan
         for _ in range(POLISH_SOLVES):
+            left = math.inf if time_limit is None else time_limit - (time.perf_counter() - began)
+            if effort <= 0 or left <= 0:
+                break
             on = set(self._legs(plan))
             model.add(weighted([(-1 if (a.u, a.i, a.j, a.profile) in on else 1, a.literal)
                                 for a in mm.arcs]) >= 1 - len(on))  # not these legs again
-            if time_limit is not None:
-                left = time_limit - (time.perf_counter() - began)
-                if left <= 0:
-                    break
+            if left < math.inf:
                 solver.parameters.max_time_in_seconds = left
-            if effort <= 0:
-                break
             solver.parameters.max_deterministic_time = effort
             status = solver.solve(model)
             effort -= solver.deterministic_time
@@ -293,9 +291,13 @@ class Solver:
             verdict = evaluate(self.instance, plan)
             if verdict.feasible and verdict.objectives[name] < best.value:
                 best = replace(best, plan=plan, evaluation=verdict,
-                               value=verdict.objectives[name], cp_values=FrozenMap(
-                                   {n: int(solver.value(e)) for n, e in mm.objective.items()}))
+                               value=verdict.objectives[name],
+                               cp_values=FrozenMap(self._cp_values(solver)))
         return replace(best, seconds=result.seconds + time.perf_counter() - began)
+
+    def _cp_values(self, solver: cp_model.CpSolver) -> dict[str, int]:
+        """Every objective's CP value in ``solver``'s last solution."""
+        return {n: int(solver.value(e)) for n, e in self.mission.objective.items()}
 
     def _legs(self, plan: Plan) -> Iterator[tuple[int, int, int, str]]:
         """The legs ``plan`` flies as the model's arcs: (UAV, from node, to node,
