@@ -16,6 +16,7 @@ import pytest
 from random_missions import brute, check_front, check_optima, close, small_mission
 
 from mpp.cp.solve import Solver, Status
+from mpp.evaluate import evaluate
 from mpp.io import instance_from_dict
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "crosscheck"
@@ -207,5 +208,6 @@ def test_polish_finds_the_true_optimum_within_the_resolution():
     assert not close(dearer.value, reference.optima["cost"])  # the premise: it is dearer
     polished = solver.polish(dearer)
     assert polished.plan.uavs["u2"].sequence == ("t2", "t3")
+    assert evaluate(instance, polished.plan).feasible
     assert close(polished.value, reference.optima["cost"])
     assert polished.bound == dearer.bound
