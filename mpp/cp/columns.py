@@ -74,6 +74,21 @@ COVER_SECONDS = 2.0
 """CP-SAT's time for `ColumnGeneration.cover`, the integer choice among the routes."""
 
 
+class Duals(NamedTuple):
+    """The iteration of a generation whose Lagrangian bound was best: the tasks' duals
+    pi, what the GCS rows charge each UAV's route (-sum of their duals rho <= 0), a
+    lower bound on each UAV's least reduced cost (its cost less its tasks' pi), and the
+    bound, sum_t pi_t uavs_required_t + sum_r rho_r most_r + sum_u min(0, least_u +
+    charge_u) (derated as every bound), all in ``name``; routes back by ``back_by``."""
+
+    name: str
+    back_by: int | None
+    tasks: tuple[float, ...]
+    charge: Mapping[int, float]
+    least: Mapping[int, float]
+    bound: float
+
+
 class Route(NamedTuple):
     """The tasks UAV ``u`` flies in a known plan or a pricing solution, what they cost it
     (`SUMMED`), and its return in CP time units (rounded up; a pricing route's may be
@@ -197,6 +212,26 @@ class _Pricing:
                               for tasks, value, back in met.routes[-ROUTES_PER_SOLVE:]],
                       status == cp_model.OPTIMAL, exhausted)
 
+    def least_visiting(self, name: str, duals: Sequence[float], k: int, effort: float,
+                       back_by: int | None = None) -> float:
+        """A lower bound on the reduced cost (cost less the tasks' ``duals``) of UAV u's
+        routes that fly its k-th task (back by ``back_by`` CP units, if given): CP-SAT's
+        bound within ``effort`` deterministic time, infinity if there is no such route."""
+        model = self.model.clone()
+        own = model.get_bool_var_from_proto_index
+        model.minimize(sum(math.floor(COST_SCALE * value) * own(lit.index)
+                           for value, lit in self._terms(name, duals)))
+        latest = self.horizon if back_by is None else max(0, min(self.horizon, back_by))
+        model.proto.variables[self.back.index].domain[1] = latest
+        model.add(own(self.visit[k].index) == 1)
+        solver = cp_model.CpSolver()
+        solver.parameters.num_workers = 1
+        solver.parameters.max_deterministic_time = effort
+        status = solver.solve(model)
+        if status == cp_model.INFEASIBLE:
+            return math.inf
+        return solver.best_objective_bound / COST_SCALE
+
 
 class Answer(NamedTuple):
     """A pricing solve: a lower bound on the least reduced cost of the UAV's routes
@@ -249,6 +284,8 @@ class ColumnGeneration:
         self._labelling: dict[int, Labelling | None] = {}
         self._labelled: set[int] = set()
         """The UAVs priced by their labelling first (`_price`)."""
+        self.duals: dict[tuple[str, int | None], Duals] = {}
+        """The best iteration of the generations of each objective and return cap."""
 
     def rules(self, u: int) -> RouteRules:
         """UAV u's route rules."""
@@ -319,11 +356,16 @@ class ColumnGeneration:
             capacity = [min(0.0, row.dual_value()) for row in hall]
             charge = {u: -sum(d for d, (members, _) in zip(capacity, limits, strict=True)
                               if u in members) for u in self.flyers}
-            bound, found = self._price(name, duals, {u: row.dual_value() - charge[u]
-                                                     for u, row in once.items()},
-                                       deadline, back_by, charge)
+            bound, found, least = self._price(name, duals, {u: row.dual_value() - charge[u]
+                                                            for u, row in once.items()},
+                                              deadline, back_by, charge)
             bound += sum(d * most for d, (_, most) in zip(capacity, limits, strict=True))
-            best = max(best, bound * (1 - BOUND_DERATE))
+            bound *= 1 - BOUND_DERATE
+            known = self.duals.get((name, back_by))
+            if math.isfinite(bound) and (known is None or bound > known.bound):
+                self.duals[name, back_by] = Duals(name, back_by, tuple(duals), charge, least,
+                                                  bound)
+            best = max(best, bound)
             self.routes += found
             changed = [add(route) for route in found]  # all added, not just the first
             if not any(changed) or bound >= master - 1e-7 * abs(master):
@@ -387,9 +429,10 @@ class ColumnGeneration:
 
     def _price(self, name: str, duals: list[float], once: dict[int, float],
                deadline: float, back_by: int | None, charge: Mapping[int, float]
-               ) -> tuple[float, list]:
-        """The Lagrangian bound of ``duals`` (the tasks'), less the GCS rows' term, and
-        the routes of negative reduced cost (``once``: the dual of each UAV's one route
+               ) -> tuple[float, list[Route], dict[int, float]]:
+        """The Lagrangian bound of ``duals`` (the tasks'), less the GCS rows' term, the
+        routes of negative reduced cost and each UAV's bound on its least reduced cost
+        (``once``: the dual of each UAV's one route
         less ``charge``, what the GCS rows charge a route of it; every route back by
         ``back_by``). A UAV is priced by CP-SAT, quick solves first and full ones if
         these found no column, until a quick solve of its runs out of effort; from then
@@ -425,7 +468,7 @@ class ColumnGeneration:
                 todo = [u for u in todo if u not in proven]
                 answers = list(pool.map(solve, todo, [effort] * len(todo)))
                 if any(answer is None for answer in answers):
-                    return -math.inf, []  # the deadline came before some UAV's bound
+                    return -math.inf, [], {}  # the deadline came before some UAV's bound
                 for u, answer in zip(todo, answers, strict=True):
                     least[u] = max(least.get(u, -math.inf), answer.bound)
                     if answer.optimal:
@@ -436,7 +479,7 @@ class ColumnGeneration:
                     found += answer.routes
                 if found:
                     break
-        return base + sum(min(0.0, b + charge[u]) for u, b in least.items()), found
+        return base + sum(min(0.0, b + charge[u]) for u, b in least.items()), found, least
 
     def _labelling_of(self, u: int) -> Labelling | None:
         """UAV u's labelling, None if it has too many tasks for one."""

@@ -493,13 +493,18 @@ class MissionModel:
                         f"range of {uav.id}")
             self._guard(m.add(fuel_u[u] <= _floor(uav.fuel_kg * (1 + 1e-6) / fu)),
                         f"fuel of {uav.id}")
+        self.uav_objective: dict[str, list[cp_model.LinearExprT]] = {
+            "flight_time_h": list(self.flight_time),
+            "distance_nm": dist_u,
+            "fuel_kg": fuel_u,
+            "cost": [_ceil(uav.cost_per_h * ks["cost"]) * self.flight_time[u]
+                     for u, uav in enumerate(uavs)],
+        }
+        """Each summed objective's value per UAV (its sum is the objective)."""
+        summed = {name: sum(values) for name, values in self.uav_objective.items()}
         self.objective: dict[str, cp_model.LinearExprT] = {
             "uavs": sum(self.fly),
-            "flight_time_h": sum(self.flight_time),
-            "fuel_kg": sum(fuel_u),
-            "distance_nm": sum(dist_u),
-            "cost": sum(_ceil(uav.cost_per_h * ks["cost"]) * self.flight_time[u]
-                        for u, uav in enumerate(uavs)),
+            **{name: summed[name] for name in ("flight_time_h", "fuel_kg", "distance_nm", "cost")},
             "makespan_h": self.makespan,
         }
         assert set(self.objective) == set(OBJECTIVES)

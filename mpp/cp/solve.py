@@ -9,6 +9,7 @@ import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from enum import Enum
+from typing import TYPE_CHECKING
 
 from ortools.sat.python import cp_model
 
@@ -18,6 +19,9 @@ from mpp.errors import MppError
 from mpp.evaluate import Evaluation, evaluate
 from mpp.model import OBJECTIVES, Assignment, FrozenMap, Instance, Plan, TaskPlan, UavPlan
 from mpp.schedule import best_times, retime
+
+if TYPE_CHECKING:
+    from mpp.cp.fixing import Fixing
 
 
 class Status(Enum):
@@ -143,7 +147,7 @@ class Solver:
               hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = (),
               tie: float = 0.0, complete_hint: bool = False,
               stage_effort: float | None = None,
-              on_solution: OnSolution | None = None) -> Result:
+              on_solution: OnSolution | None = None, fixing: Fixing | None = None) -> Result:
         """Minimise ``objective`` lexicographically under CP-unit ``bounds``; the later
         stages keep the first objective within ``tie`` (relative) of its optimum, so that
         rounding noise in it cannot cost the next one (repeat the first objective at the
@@ -154,7 +158,8 @@ class Solver:
         held to in its presolve and LP workers, so the cap is on the clock); a stage cut
         short ends the solve with its plan (``proven_stages`` counts the stages proven, a
         folded repeat among them). ``on_solution`` hears of each solution of the first
-        stage."""
+        stage. With a ``fixing`` (`mpp.cp.fixing`), only the plans it keeps are searched:
+        those with its objective at most its ``most``."""
         began = time.perf_counter()
         objective = tuple(objective)
         for name in objective + tuple(bounds or ()):
@@ -164,6 +169,8 @@ class Solver:
         model = mm.model.clone()
         for name, limit in (bounds or {}).items():
             model.add(mm.objective[name] <= limit)
+        if fixing is not None:
+            fixing.apply(mm, model)
         if hint is not None:
             decisions = self._add_hint(model, hint)
             if complete_hint:

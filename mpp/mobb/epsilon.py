@@ -34,6 +34,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Relaxations
 from mpp.cp.covers import route_plan
+from mpp.cp.fixing import fix
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
@@ -281,6 +282,9 @@ class _Search:
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
+        if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
+            stop = None if deadline is None else time.monotonic() + FIXING_SHARE * _left(deadline)
+            self.lift_by_fixing(relaxations, stop)
         if self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",):
             self.lift_by_makespan(relaxations, deadline)
 
@@ -307,6 +311,51 @@ class _Search:
         if self.on_point is not None:
             self.on_point(result)
         return tuple(result.objectives[n] for n in self.objectives)
+
+    def lift_by_fixing(self, relaxations: Relaxations, deadline: float | None) -> None:
+        """Raise the ideal f1 by CP-SAT over the plans of f1 at most a level, with the
+        pairs that the route relaxation's duals bar from them fixed and its Lagrangian
+        cuts (`mpp.cp.fixing`). The level starts `FIXING_STEP` above the relaxation's
+        bound L and doubles its distance to L while CP-SAT proves there is no plan below
+        it (the ideal f1 then rises to the level); at the best point known, a proof
+        makes that point f1's optimum. A level cut short by ``deadline`` leaves CP-SAT's
+        bound. Where L is within a few percent of the optimum this proves it or lifts
+        the bound above L, which neither the sweep's solves nor the relaxation can at 18
+        tasks and more (the fewer plans a level keeps, the more pairs it bars). Plans
+        found join the points; each level counts as a sub-solve of the budget."""
+        first = self.objectives[0]
+        duals = relaxations.columns.duals.get((first, None))
+        known = [point[0] for point in self.known()]
+        if duals is None or not known:
+            return
+        best, step = min(known), FIXING_STEP
+        while not self.budget_spent() and _left(deadline) > 0:
+            self.subsolves += 1
+            began = time.monotonic()
+            most = min(best, duals.bound + step * abs(duals.bound))
+            fixing = fix(relaxations.columns, duals, most,
+                         math.inf if deadline is None else began + FIX_SHARE * _left(deadline))
+            hint, meets = self._hint(first, {}) if most >= best else (None, False)
+            result = self.solver.solve((first,), fixing=fixing, hint=hint, complete_hint=meets,
+                                       workers=self.workers, time_limit=None
+                                       if deadline is None else max(0.01, _left(deadline)))
+            # a plan above the level is above the bound too: it holds for every plan
+            if result.status == Status.INFEASIBLE:
+                bound, outcome = most, "no plan"
+            else:
+                bound = min(most, result.bound if result.bound is not None else 0.0)
+                outcome = "proven" if result.status == Status.OPTIMAL else "cut short"
+            log.info("fixing: %s >= %.6g over every plan (level %.6g, %s; %d of %d pairs "
+                     "barred, %.1f s)", first, bound, most, outcome, len(fixing.barred),
+                     len(self.solver.mission.x), time.monotonic() - began)
+            self.ideal[0] = max(self.ideal[0], bound)
+            if result.plan is not None and (key := self.key(result)) not in self.found:
+                self.found[key] = result
+                if self.on_point is not None:
+                    self.on_point(result)
+            if result.status != Status.INFEASIBLE or most >= best:
+                return
+            step *= 2
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route
@@ -398,6 +447,18 @@ unfinished enumeration (`_Search.relax`): the route relaxation's column generati
 takes 3-17 s at 18 tasks and 22-143 s at 25 when started from the sweep's plans; with a
 quarter it did not always finish at 25 (`docs/benchmarks.md`, "Where the 25-task gap
 comes from")."""
+
+
+FIXING_SHARE = 0.5
+"""Share of the relaxations' time left after the ideal point's flight that
+`_Search.lift_by_fixing` may spend (the makespan caps get the rest)."""
+
+FIX_SHARE = 0.3
+"""Share of the time left for one level of `_Search.lift_by_fixing` for the bounds
+that bar its pairs (`mpp.cp.fixing.fix`)."""
+
+FIXING_STEP = 0.0025
+"""The first level of `_Search.lift_by_fixing` above the relaxation's bound (relative)."""
 
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,

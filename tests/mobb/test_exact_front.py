@@ -256,3 +256,30 @@ def test_the_logged_certificate_steps_hold_for_the_brute_force_front(caplog):
         assert all(d >= bound * (1 - 1e-5) for d, m in brute if m <= cap), (bound, cap)
     assert min(c[0] for c in cut.stats["lower_bounds"]) == pytest.approx(
         max(b for b, cap in stated if cap == math.inf), rel=1e-5)
+
+
+def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses():
+    """A random mission whose route relaxation stays below its distance optimum (by
+    0.6 %), known only by its fastest plan: `lift_by_fixing` finds the brute force's
+    distance optimum, keeps it as a point and lifts the ideal distance to it (within
+    the model's resolution), never above it."""
+    import random
+
+    from random_missions import brute, small_mission
+
+    from mpp.cp.columns import Relaxations
+
+    _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
+    found = brute(instance, decision_sets)
+    optimum = found.optima["distance_nm"]
+    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+                             hints=[found.plans["makespan_h"]])
+    relaxations = Relaxations(search.solver.mission, search.hints)
+    lifted = relaxations.bounds(search.objectives)["distance_nm"]
+    assert lifted < optimum * (1 - 1e-3)  # what the relaxation alone leaves open
+    search.ideal[0] = lifted
+    search.lift_by_fixing(relaxations, None)
+    resolution = search.solver.mission.resolution("distance_nm")
+    assert optimum - 2 * resolution <= search.ideal[0] <= optimum * (1 + 1e-9)
+    assert min(r.objectives["distance_nm"] for r in search.found.values()) == pytest.approx(
+        optimum, rel=1e-6)

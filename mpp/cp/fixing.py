@@ -1,0 +1,102 @@
+"""Reduced-cost fixing from the route relaxation's duals, and Lagrangian route cuts:
+what a plan no dearer than a known one cannot do, for CP-SAT to prove it optimal.
+
+Take the duals of a column generation's best iteration (`Duals`: pi_t >= 0 per task,
+charge_u >= 0 per UAV from the GCS rows, least_u a lower bound on the least reduced cost
+of u's routes, L the Lagrangian bound). With rc_u(P) the reduced cost of UAV u's route in
+plan P (its cost less its tasks' pi) and m_u = min(0, least_u + charge_u), every plan has
+
+    f(P) >= L + sum_u (rc_u(P) + charge_u [u flies] - m_u),
+
+each term at least 0. So in a plan with f(P) <= L + Delta each UAV flies a route of
+reduced cost at most m_u + Delta - charge_u, and a UAV with -m_u > Delta flies. A
+(task, UAV) pair is **barred** when CP-SAT bounds the reduced cost of every route of the
+UAV through the task above that: no plan within Delta flies it (reduced-cost variable
+fixing, as in Irnich, Desaulniers, Desrosiers and Hadjar 2010, "Path-reduced costs for
+eliminating arcs in routing and scheduling", INFORMS Journal on Computing 22(2); in CP,
+cost-based filtering: Focacci, Lodi and Milano 1999, "Cost-based domain filtering", CP).
+
+The **cuts** hold for every plan: each UAV's value in the CP model is at least
+least_u [u flies] + sum_t pi_t x[t, u]. Their sum over the UAVs is L, which CP-SAT's own
+LP is far below at 18 tasks and more; with them, the barred pairs and f <= L + Delta,
+CP-SAT proved t18_s1's distance optimum and that t25_s2 has no plan within 80 NM of L
+(`docs/benchmarks.md`), neither of which it does in minutes without them.
+
+Interchangeable UAVs (`mpp.cp.symmetry`) get the same barred pairs (the widest of their
+thresholds, from one pricing problem: theirs are the same), so that the model's order
+among them keeps every plan; only a UAV without such a twin is made to fly.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+
+from ortools.sat.python import cp_model
+
+from mpp.cp.columns import PRICING_THREADS, ColumnGeneration, Duals
+from mpp.cp.model import MissionModel
+from mpp.cp.symmetry import interchangeable
+
+FIX_EFFORT = 0.5
+"""CP-SAT's deterministic time for the bound of one (task, UAV) pair."""
+
+
+@dataclass(frozen=True)
+class Fixing:
+    """What every plan with ``duals.name`` at most ``most`` (real units) keeps: none
+    of the ``barred`` (task, UAV) pairs, every UAV of ``flying`` in the air, and each
+    UAV's route cut."""
+
+    duals: Duals
+    most: float
+    barred: frozenset[tuple[int, int]]
+    flying: frozenset[int]
+
+    def apply(self, mission: MissionModel, model: cp_model.CpModel) -> None:
+        """Add the bound on the objective, the fixings and the cuts to ``model`` (a
+        clone of ``mission.model``)."""
+        name = self.duals.name
+        unit = mission.unit[name]
+        model.add(mission.objective[name]
+                  <= mission.to_units(name, self.most + mission.resolution(name)))
+        for t, u in self.barred:
+            model.add(mission.x[t, u] == 0)
+        for u in self.flying:
+            model.add(mission.fly[u] == 1)
+        for u, least in self.duals.least.items():
+            tasks = [(t, x) for (t, w), x in mission.x.items() if w == u]
+            model.add(mission.uav_objective[name][u]
+                      >= sum(math.floor(self.duals.tasks[t] / unit) * x for t, x in tasks
+                             if self.duals.tasks[t] > 0)
+                      + (math.floor(least / unit) - 1) * mission.fly[u])
+
+
+def fix(columns: ColumnGeneration, duals: Duals, most: float, deadline: float = math.inf,
+        effort: float = FIX_EFFORT) -> Fixing:
+    """The `Fixing` of the plans with ``duals.name`` at most ``most``; the pairs whose
+    bound is not reached by ``deadline`` (`time.monotonic`) stay open."""
+    mission = columns.relaxation.mission
+    delta = most - duals.bound
+    m = {u: min(0.0, duals.least[u] + duals.charge[u]) for u in duals.least}
+    threshold = {u: m[u] + delta - duals.charge[u] for u in m}
+    twins = {u: members for members in interchangeable(mission.instance) for u in members}
+    groups = [twins.get(u, (u,)) for u in columns.flyers if twins.get(u, (u,))[0] == u]
+    jobs = [(group, k) for group in groups if group[0] in m
+            for k in range(len(columns.pricing(group[0]).tasks))]  # built before the threads
+
+    def barred(job: tuple[tuple[int, ...], int]) -> list[tuple[int, int]]:
+        group, k = job
+        if time.monotonic() >= deadline:
+            return []
+        pricing = columns.pricing(group[0])
+        least = pricing.least_visiting(duals.name, duals.tasks, k, effort, duals.back_by)
+        above = least > max(threshold[u] for u in group) + 1e-6 * (1 + abs(least))
+        return [(pricing.tasks[k], u) for u in group] if above else []
+
+    with ThreadPoolExecutor(PRICING_THREADS) as pool:
+        pairs = frozenset(pair for found in pool.map(barred, jobs) for pair in found)
+    flying = frozenset(u for u in m if -m[u] > delta and u not in twins)
+    return Fixing(duals, most, pairs, flying)

@@ -1,0 +1,127 @@
+"""Reduced-cost fixing and the Lagrangian route cuts (`mpp.cp.fixing`) against the
+brute force: no plan within the fixing's bound flies a barred pair, leaves a UAV it
+makes fly on the ground or breaks a cut, and CP-SAT under the fixing finds the brute
+force's optimum and nothing below it."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+from bruteforce import TimingLP, brute_force, load, split_clusters
+from random_missions import brute, small_mission
+
+from mpp.cp.columns import Relaxations
+from mpp.cp.fixing import fix
+from mpp.cp.floors import SUMMED
+from mpp.cp.solve import Solver, Status
+from mpp.evaluate import evaluate
+
+SEEDS = [f"fixing:{k}" for k in range(10)]
+
+MARGIN = 0.05
+"""The fixing's bound in the property test: 5 % above the optimum."""
+
+
+def _feasible_mission(seed: str):
+    rng = random.Random(seed)
+    while True:
+        _, instance, decision_sets = small_mission(rng, 400)
+        found = brute(instance, decision_sets)
+        if found.vectors:
+            return instance, decision_sets, found
+
+
+def _plans(instance, decision_sets, name):
+    """For each decision set, its plan timed by LP for the least ``name``, if feasible."""
+    for decision in decision_sets:
+        lp = TimingLP(instance, decision)
+        solved = lp.solve(name) if lp.feasible else None
+        if solved is None:
+            continue
+        verdict = evaluate(instance, decision.plan(solved[0]))
+        if verdict.feasible:
+            yield decision, verdict
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_every_plan_within_the_bound_keeps_the_fixing(seed):
+    """Every decision set of a random mission (NFZs, Allen and vehicle dependencies,
+    multi-UAV maps, binding limits) whose least value is within 5 % of the optimum flies
+    no barred pair, flies every UAV the fixing makes fly, and each of its UAVs costs at
+    least its cut."""
+    instance, decision_sets, found = _feasible_mission(seed)
+    solver = Solver(instance)
+    mission = solver.mission
+    relaxations = Relaxations(mission)
+    task, uav = instance.task_index, instance.uav_index
+    for name in SUMMED:
+        relaxations.bounds((name,))
+        duals = relaxations.columns.duals[name, None]
+        most = found.optima[name] * (1 + MARGIN)
+        fixing = fix(relaxations.columns, duals, most)
+        for decision, verdict in _plans(instance, decision_sets, name):
+            if verdict.objectives[name] > most:
+                continue
+            flown = {(task[t], uav[u]) for t, crew in decision.crews.items() for u in crew}
+            assert not flown & fixing.barred, (name, sorted(flown & fixing.barred))
+            flying = {uav[u] for u in decision.sequences}
+            assert fixing.flying <= flying, name
+            for uid, line in verdict.timelines.items():
+                u = uav[uid]
+                cut = duals.least[u] + sum(duals.tasks[task[v.task]] for v in line.visits)
+                assert getattr(line, name) >= cut - 1e-6 * max(1.0, abs(cut)), (name, uid)
+
+
+@pytest.mark.parametrize("seed", SEEDS[:5])
+def test_the_fixed_model_finds_the_optimum_and_nothing_below(seed):
+    """Under the fixing at the optimum CP-SAT proves the brute force's optimum; under
+    one just below it there is no plan at all (the fixing is valid for that bound too)."""
+    instance, _, found = _feasible_mission(seed)
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    for name in SUMMED:
+        relaxations.bounds((name,))
+        duals = relaxations.columns.duals[name, None]
+        optimum = found.optima[name]
+        result = solver.solve((name,), fixing=fix(relaxations.columns, duals, optimum))
+        assert result.status == Status.OPTIMAL, name
+        assert result.value == pytest.approx(optimum, rel=1e-6, abs=1e-9), name
+        below = optimum * (1 - 1e-3) - solver.mission.resolution(name)
+        result = solver.solve((name,), fixing=fix(relaxations.columns, duals, below))
+        assert result.status == Status.INFEASIBLE, name
+
+
+def test_far_tasks_are_barred_and_the_optimum_stays():
+    """split_clusters: two URAVs, two TPs 60 NM apart; one URAV flying both is the
+    shortest plan. At its distance the second URAV may fly neither task (the
+    interchangeable pair gets the same bars, so both are barred or neither), and the
+    fixed model still proves the brute force's optimum."""
+    instance = split_clusters()
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    relaxations.bounds(("distance_nm",))
+    duals = relaxations.columns.duals["distance_nm", None]
+    optimum = brute_force(instance).optima["distance_nm"].value
+    fixing = fix(relaxations.columns, duals, optimum)
+    by_task = {}
+    for t, u in fixing.barred:
+        by_task.setdefault(t, set()).add(u)
+    assert all(len(uavs) == 2 for uavs in by_task.values())
+    result = solver.solve(("distance_nm",), fixing=fixing)
+    assert result.status == Status.OPTIMAL
+    assert result.value == pytest.approx(optimum, rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ["hand"])
+def test_a_bound_below_the_relaxation_bars_every_pair(name):
+    """A bound below the Lagrangian bound leaves no route cheap enough: every pair of a
+    UAV with routes is barred, and the model has no plan."""
+    instance = load(name)
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    relaxations.bounds(("distance_nm",))
+    duals = relaxations.columns.duals["distance_nm", None]
+    fixing = fix(relaxations.columns, duals, duals.bound - 1.0)
+    assert fixing.barred == frozenset(solver.mission.x)
+    assert solver.solve(("distance_nm",), fixing=fixing).status == Status.INFEASIBLE
