@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -74,29 +75,40 @@ class Fixing:
                       + (math.floor(least / unit) - 1) * mission.fly[u])
 
 
-def fix(columns: ColumnGeneration, duals: Duals, most: float, deadline: float = math.inf,
-        effort: float = FIX_EFFORT) -> Fixing:
-    """The `Fixing` of the plans with ``duals.name`` at most ``most``; the pairs whose
-    bound is not reached by ``deadline`` (`time.monotonic`) stay open."""
-    mission = columns.relaxation.mission
-    delta = most - duals.bound
-    m = {u: min(0.0, duals.least[u] + duals.charge[u]) for u in duals.least}
-    threshold = {u: m[u] + delta - duals.charge[u] for u in m}
-    twins = {u: members for members in interchangeable(mission.instance) for u in members}
+def through_bounds(columns: ColumnGeneration, duals: Duals, deadline: float = math.inf,
+                   effort: float = FIX_EFFORT) -> dict[tuple[int, int], float]:
+    """(task, UAV) -> a lower bound on the reduced cost under ``duals`` of the UAV's
+    routes through the task (`_Pricing.least_visiting`; one solve for interchangeable
+    UAVs), for the pairs reached by ``deadline`` (`time.monotonic`). They do not depend
+    on the level a `Fixing` is for."""
+    twins = {u: members for members in interchangeable(columns.relaxation.mission.instance)
+             for u in members}
     groups = [twins.get(u, (u,)) for u in columns.flyers if twins.get(u, (u,))[0] == u]
-    jobs = [(group, k) for group in groups if group[0] in m
+    jobs = [(group, k) for group in groups if group[0] in duals.least
             for k in range(len(columns.pricing(group[0]).tasks))]  # built before the threads
 
-    def barred(job: tuple[tuple[int, ...], int]) -> list[tuple[int, int]]:
+    def bound(job: tuple[tuple[int, ...], int]) -> dict[tuple[int, int], float]:
         group, k = job
         if time.monotonic() >= deadline:
-            return []
+            return {}
         pricing = columns.pricing(group[0])
         least = pricing.least_visiting(duals.name, duals.tasks, k, effort, duals.back_by)
-        above = least > max(threshold[u] for u in group) + 1e-6 * (1 + abs(least))
-        return [(pricing.tasks[k], u) for u in group] if above else []
+        return {(pricing.tasks[k], u): least for u in group}
 
     with ThreadPoolExecutor(PRICING_THREADS) as pool:
-        pairs = frozenset(pair for found in pool.map(barred, jobs) for pair in found)
+        return {pair: least for found in pool.map(bound, jobs) for pair, least in found.items()}
+
+
+def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], float],
+        most: float) -> Fixing:
+    """The `Fixing` of the plans with ``duals.name`` at most ``most``, from the pairs'
+    ``through`` bounds (`through_bounds`; a pair without one stays open)."""
+    delta = most - duals.bound
+    m = {u: min(0.0, duals.least[u] + duals.charge[u]) for u in duals.least}
+    twins = {u: members for members in interchangeable(mission.instance) for u in members}
+    threshold = {u: max(m[w] + delta - duals.charge[w] for w in twins.get(u, (u,)))
+                 for u in m}
+    barred = frozenset(pair for pair, least in through.items()
+                       if least > threshold[pair[1]] + 1e-6 * (1 + abs(least)))
     flying = frozenset(u for u in m if -m[u] > delta and u not in twins)
-    return Fixing(duals, most, pairs, flying)
+    return Fixing(duals, most, barred, flying)

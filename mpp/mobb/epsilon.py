@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Relaxations
 from mpp.cp.covers import route_plan
-from mpp.cp.fixing import fix
+from mpp.cp.fixing import fix, through_bounds
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
@@ -329,12 +329,13 @@ class _Search:
         if duals is None or not known:
             return
         best, step = min(known), FIXING_STEP
+        began = time.monotonic()
+        through = through_bounds(relaxations.columns, duals, math.inf if deadline is None
+                                 else began + FIX_SHARE * _left(deadline))
         while not self.budget_spent() and _left(deadline) > 0:
             self.subsolves += 1
-            began = time.monotonic()
             most = min(best, duals.bound + step * abs(duals.bound))
-            fixing = fix(relaxations.columns, duals, most,
-                         math.inf if deadline is None else began + FIX_SHARE * _left(deadline))
+            fixing = fix(self.solver.mission, duals, through, most)
             hint, meets = self._hint(first, {}) if most >= best else (None, False)
             result = self.solver.solve((first,), fixing=fixing, hint=hint, complete_hint=meets,
                                        workers=self.workers, time_limit=None
@@ -348,6 +349,7 @@ class _Search:
             log.info("fixing: %s >= %.6g over every plan (level %.6g, %s; %d of %d pairs "
                      "barred, %.1f s)", first, bound, most, outcome, len(fixing.barred),
                      len(self.solver.mission.x), time.monotonic() - began)
+            began = time.monotonic()
             self.ideal[0] = max(self.ideal[0], bound)
             if result.plan is not None and (key := self.key(result)) not in self.found:
                 self.found[key] = result
@@ -454,8 +456,8 @@ FIXING_SHARE = 0.5
 `_Search.lift_by_fixing` may spend (the makespan caps get the rest)."""
 
 FIX_SHARE = 0.3
-"""Share of the time left for one level of `_Search.lift_by_fixing` for the bounds
-that bar its pairs (`mpp.cp.fixing.fix`)."""
+"""Share of `_Search.lift_by_fixing`'s time for the bounds that bar pairs
+(`mpp.cp.fixing.through_bounds`, shared by its levels)."""
 
 FIXING_STEP = 0.0025
 """The first level of `_Search.lift_by_fixing` above the relaxation's bound (relative)."""

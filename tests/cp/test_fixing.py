@@ -12,7 +12,7 @@ from bruteforce import TimingLP, brute_force, load, split_clusters
 from random_missions import brute, small_mission
 
 from mpp.cp.columns import Relaxations
-from mpp.cp.fixing import fix
+from mpp.cp.fixing import fix, through_bounds
 from mpp.cp.floors import SUMMED
 from mpp.cp.solve import Solver, Status
 from mpp.evaluate import evaluate
@@ -59,7 +59,7 @@ def test_every_plan_within_the_bound_keeps_the_fixing(seed):
         relaxations.bounds((name,))
         duals = relaxations.columns.duals[name, None]
         most = found.optima[name] * (1 + MARGIN)
-        fixing = fix(relaxations.columns, duals, most)
+        fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), most)
         for decision, verdict in _plans(instance, decision_sets, name):
             if verdict.objectives[name] > most:
                 continue
@@ -79,16 +79,18 @@ def test_the_fixed_model_finds_the_optimum_and_nothing_below(seed):
     one just below it there is no plan at all (the fixing is valid for that bound too)."""
     instance, _, found = _feasible_mission(seed)
     solver = Solver(instance)
-    relaxations = Relaxations(solver.mission)
+    mission = solver.mission
+    relaxations = Relaxations(mission)
     for name in SUMMED:
         relaxations.bounds((name,))
         duals = relaxations.columns.duals[name, None]
+        through = through_bounds(relaxations.columns, duals)
         optimum = found.optima[name]
-        result = solver.solve((name,), fixing=fix(relaxations.columns, duals, optimum))
+        result = solver.solve((name,), fixing=fix(mission, duals, through, optimum))
         assert result.status == Status.OPTIMAL, name
         assert result.value == pytest.approx(optimum, rel=1e-6, abs=1e-9), name
-        below = optimum * (1 - 1e-3) - solver.mission.resolution(name)
-        result = solver.solve((name,), fixing=fix(relaxations.columns, duals, below))
+        below = optimum * (1 - 1e-3) - mission.resolution(name)
+        result = solver.solve((name,), fixing=fix(mission, duals, through, below))
         assert result.status == Status.INFEASIBLE, name
 
 
@@ -99,11 +101,12 @@ def test_far_tasks_are_barred_and_the_optimum_stays():
     fixed model still proves the brute force's optimum."""
     instance = split_clusters()
     solver = Solver(instance)
-    relaxations = Relaxations(solver.mission)
+    mission = solver.mission
+    relaxations = Relaxations(mission)
     relaxations.bounds(("distance_nm",))
     duals = relaxations.columns.duals["distance_nm", None]
     optimum = brute_force(instance).optima["distance_nm"].value
-    fixing = fix(relaxations.columns, duals, optimum)
+    fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), optimum)
     by_task = {}
     for t, u in fixing.barred:
         by_task.setdefault(t, set()).add(u)
@@ -119,9 +122,10 @@ def test_a_bound_below_the_relaxation_bars_every_pair(name):
     UAV with routes is barred, and the model has no plan."""
     instance = load(name)
     solver = Solver(instance)
-    relaxations = Relaxations(solver.mission)
+    mission = solver.mission
+    relaxations = Relaxations(mission)
     relaxations.bounds(("distance_nm",))
     duals = relaxations.columns.duals["distance_nm", None]
-    fixing = fix(relaxations.columns, duals, duals.bound - 1.0)
-    assert fixing.barred == frozenset(solver.mission.x)
+    fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), duals.bound - 1.0)
+    assert fixing.barred == frozenset(mission.x)
     assert solver.solve(("distance_nm",), fixing=fixing).status == Status.INFEASIBLE
