@@ -31,18 +31,28 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from ortools.sat.python import cp_model
 
 from mpp.cp.columns import PRICING_THREADS, ColumnGeneration, Duals
 from mpp.cp.model import MissionModel
+from mpp.cp.solve import Result, Solver, Status
 from mpp.cp.symmetry import interchangeable
+from mpp.model import Plan
 
 FIX_EFFORT = 0.5
 """CP-SAT's deterministic time for the bound of one (task, UAV) pair."""
+
+FIX_SHARE = 0.3
+"""Share of `levels`' time for the pairs' bounds (`through_bounds`, shared by the
+levels)."""
+
+FIXING_STEP = 0.0025
+"""The first level of `levels` above the relaxation's bound (relative)."""
 
 
 @dataclass(frozen=True)
@@ -112,3 +122,50 @@ def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], f
                        if least > threshold[pair[1]] + 1e-6 * (1 + abs(least)))
     flying = frozenset(u for u in m if -m[u] > delta and u not in twins)
     return Fixing(duals, most, barred, flying)
+
+
+class Level(NamedTuple):
+    """One level of `levels`: CP-SAT's ``result`` over the plans of f at most ``most``
+    with the `Fixing` (``barred`` pairs of it) in ``seconds``, and what it proves,
+    ``bound``: every plan has f >= bound."""
+
+    most: float
+    bound: float
+    result: Result
+    barred: int
+    seconds: float
+
+
+def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
+           hint: Plan | None = None, deadline: float | None = None,
+           workers: int | None = None) -> Iterator[Level]:
+    """CP-SAT minimises ``duals.name`` over the plans of the mission at most a level,
+    fixed and cut by `Fixing`. The level starts `FIXING_STEP` (relative) above the
+    duals' bound L and doubles its distance to L while CP-SAT proves it has no plan, up
+    to ``best``, the value of a known plan (``hint``, hinted at that level): a proof
+    there makes it the optimum. A level with a plan, proven or cut short by
+    ``deadline`` (`time.monotonic`), is the last. The fewer plans a level keeps, the
+    more pairs it bars, so the low levels are proven fast where L is close to the
+    optimum."""
+    def left() -> float:
+        return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
+
+    began = time.monotonic()
+    through = through_bounds(columns, duals, time.monotonic() + FIX_SHARE * left())
+    step = FIXING_STEP
+    while left() > 0:
+        most = min(best, duals.bound + step * abs(duals.bound))
+        fixing = fix(solver.mission, duals, through, most)
+        result = solver.solve((duals.name,), fixing=fixing, hint=hint if most >= best else None,
+                              complete_hint=most >= best, workers=workers,
+                              time_limit=None if deadline is None else max(0.01, left()))
+        # a plan above the level is above its bound too: the bound holds for every plan
+        if result.status == Status.INFEASIBLE:
+            bound = most
+        else:
+            bound = min(most, result.bound if result.bound is not None else -math.inf)
+        yield Level(most, bound, result, len(fixing.barred), time.monotonic() - began)
+        began = time.monotonic()
+        if result.status != Status.INFEASIBLE or most >= best:
+            return
+        step *= 2

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Relaxations
 from mpp.cp.covers import route_plan
-from mpp.cp.fixing import fix, through_bounds
+from mpp.cp.fixing import levels
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
@@ -313,51 +313,36 @@ class _Search:
         return tuple(result.objectives[n] for n in self.objectives)
 
     def lift_by_fixing(self, relaxations: Relaxations, deadline: float | None) -> None:
-        """Raise the ideal f1 by CP-SAT over the plans of f1 at most a level, with the
-        pairs that the route relaxation's duals bar from them fixed and its Lagrangian
-        cuts (`mpp.cp.fixing`). The level starts `FIXING_STEP` above the relaxation's
-        bound L and doubles its distance to L while CP-SAT proves there is no plan below
-        it (the ideal f1 then rises to the level); at the best point known, a proof
-        makes that point f1's optimum. A level cut short by ``deadline`` leaves CP-SAT's
-        bound. Where L is within a few percent of the optimum this proves it or lifts
-        the bound above L, which neither the sweep's solves nor the relaxation can at 18
-        tasks and more (the fewer plans a level keeps, the more pairs it bars). Plans
-        found join the points; each level counts as a sub-solve of the budget."""
+        """Raise the ideal f1 by CP-SAT over the plans of f1 at most rising levels, with
+        the pairs that the route relaxation's duals bar from them fixed and its
+        Lagrangian cuts (`mpp.cp.fixing.levels`), up to the best point known: where the
+        relaxation's bound is within a few percent of the optimum this proves it or
+        lifts the bound above the relaxation's, which the sweep's solves cannot at 18
+        tasks and more. Plans found join the points; each level counts as a sub-solve
+        of the budget."""
         first = self.objectives[0]
         duals = relaxations.columns.duals.get((first, None))
         known = [point[0] for point in self.known()]
-        if duals is None or not known:
+        if duals is None or not known or self.budget_spent():
             return
-        best, step = min(known), FIXING_STEP
-        began = time.monotonic()
-        through = through_bounds(relaxations.columns, duals, math.inf if deadline is None
-                                 else began + FIX_SHARE * _left(deadline))
-        while not self.budget_spent() and _left(deadline) > 0:
+        hint, _ = self._hint(first, {})
+        for level in levels(self.solver, relaxations.columns, duals, min(known), hint,
+                            deadline, self.workers):
             self.subsolves += 1
-            most = min(best, duals.bound + step * abs(duals.bound))
-            fixing = fix(self.solver.mission, duals, through, most)
-            hint, meets = self._hint(first, {}) if most >= best else (None, False)
-            result = self.solver.solve((first,), fixing=fixing, hint=hint, complete_hint=meets,
-                                       workers=self.workers, time_limit=None
-                                       if deadline is None else max(0.01, _left(deadline)))
-            # a plan above the level is above the bound too: it holds for every plan
-            if result.status == Status.INFEASIBLE:
-                bound, outcome = most, "no plan"
-            else:
-                bound = min(most, result.bound if result.bound is not None else 0.0)
-                outcome = "proven" if result.status == Status.OPTIMAL else "cut short"
-            log.info("fixing: %s >= %.6g over every plan (level %.6g, %s; %d of %d pairs "
-                     "barred, %.1f s)", first, bound, most, outcome, len(fixing.barred),
-                     len(self.solver.mission.x), time.monotonic() - began)
-            began = time.monotonic()
-            self.ideal[0] = max(self.ideal[0], bound)
+            status = level.result.status
+            log.info("fixing: %s >= %.6g over every plan (level %.6g: %s; %d of %d pairs "
+                     "barred, %.1f s)", first, level.bound, level.most,
+                     "no plan" if status == Status.INFEASIBLE else
+                     "proven" if status == Status.OPTIMAL else "cut short",
+                     level.barred, len(self.solver.mission.x), level.seconds)
+            self.ideal[0] = max(self.ideal[0], level.bound)
+            result = level.result
             if result.plan is not None and (key := self.key(result)) not in self.found:
                 self.found[key] = result
                 if self.on_point is not None:
                     self.on_point(result)
-            if result.status != Status.INFEASIBLE or most >= best:
+            if self.budget_spent():
                 return
-            step *= 2
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route
@@ -454,14 +439,6 @@ comes from")."""
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that
 `_Search.lift_by_fixing` may spend (the makespan caps get the rest)."""
-
-FIX_SHARE = 0.3
-"""Share of `_Search.lift_by_fixing`'s time for the bounds that bar pairs
-(`mpp.cp.fixing.through_bounds`, shared by its levels)."""
-
-FIXING_STEP = 0.0025
-"""The first level of `_Search.lift_by_fixing` above the relaxation's bound (relative)."""
-
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,
