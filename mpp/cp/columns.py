@@ -360,12 +360,12 @@ class ColumnGeneration:
                                                             for u, row in once.items()},
                                               deadline, back_by, charge)
             bound += sum(d * most for d, (_, most) in zip(capacity, limits, strict=True))
-            bound *= 1 - BOUND_DERATE
+            derated = bound * (1 - BOUND_DERATE)
             known = self.duals.get((name, back_by))
-            if math.isfinite(bound) and (known is None or bound > known.bound):
+            if math.isfinite(derated) and (known is None or derated > known.bound):
                 self.duals[name, back_by] = Duals(name, back_by, tuple(duals), charge, least,
-                                                  bound)
-            best = max(best, bound)
+                                                  derated)
+            best = max(best, derated)
             self.routes += found
             changed = [add(route) for route in found]  # all added, not just the first
             if not any(changed) or bound >= master - 1e-7 * abs(master):

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from ortools.sat.python import cp_model
 
+from mpp.cp.floors import SUMMED
 from mpp.cp.model import DEPOT, MissionModel, weighted
 from mpp.cp.symmetry import canonical
 from mpp.errors import MppError
@@ -436,13 +437,65 @@ def _hint_solution(model: cp_model.CpModel, solver: cp_model.CpSolver) -> None:
     model.proto.solution_hint.values.extend(values)
 
 
+OPTIMIZE_CP_SHARE = 0.4
+"""Share of a bounded `optimize` of one summed objective for CP-SAT alone; if it does
+not prove the optimum, the rest goes to the route relaxation and the fixing levels
+(`_prove_by_fixing`)."""
+
+RELAXATION_SHARE = 0.4
+"""Share of `_prove_by_fixing`'s time for the route relaxation (the levels get the rest)."""
+
+
+def _prove_by_fixing(solver: Solver, result: Result, hint: Plan, seconds: float,
+                     workers: int | None) -> Result:
+    """``result`` (of one summed objective, not proven) proven optimal or improved,
+    within ``seconds``, by CP-SAT over the plans at most rising levels above the route
+    relaxation's bound, fixed and cut by its duals (`mpp.cp.fixing.levels`), up to its
+    plan's value (or the ``hint``'s, if it has none and the hint is feasible); its
+    bound is the best either proves."""
+    from mpp.cp.columns import Relaxations
+    from mpp.cp.fixing import levels
+
+    began = time.perf_counter()
+    deadline = time.monotonic() + seconds
+    name = result.objective[0]
+    plan = result.plan or hint
+    verdict = evaluate(solver.instance, plan)
+    if not verdict.feasible:
+        return result
+    relaxations = Relaxations(solver.mission, [plan])
+    relaxations.bounds((name,), RELAXATION_SHARE * seconds)
+    duals = relaxations.columns.duals.get((name, None))
+    if duals is None:
+        return result
+    best, bound = result, result.bound if result.bound is not None else -math.inf
+    for level in levels(solver, relaxations.columns, duals, verdict.objectives[name], plan,
+                        deadline, workers):
+        bound = max(bound, level.bound)
+        found = level.result
+        if found.status == Status.OPTIMAL:
+            best = found
+            break
+        if found.plan is not None and (best.value is None or found.value < best.value):
+            best = found
+    if best.value is not None:
+        bound = min(best.value, bound)
+    if best.bound is not None:
+        bound = max(bound, best.bound)
+    return replace(best, bound=bound if math.isfinite(bound) else None,
+                   seconds=result.seconds + time.perf_counter() - began)
+
+
 def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping[str, float]
              | None = None, *, time_limit: float | None = None, workers: int | None = None,
              hint: Plan | None = None, on_solution: OnSolution | None = None) -> Result:
     """The best plan for ``objective`` (a name or a lexicographic list of names), with
     every objective in ``bounds`` at most its value; the plan is checked by `evaluate`.
     A proven optimum of one objective is polished (`Solver.polish`): the best true value
-    among the plans within the model's resolution of it.
+    among the plans within the model's resolution of it. With a ``time_limit`` and no
+    ``bounds``, a summed objective that CP-SAT has not proven within
+    `OPTIMIZE_CP_SHARE` of it goes on to the route relaxation's fixing levels
+    (`_prove_by_fixing`): at 18 tasks they prove optima that CP-SAT alone does not.
     Without a ``hint``, the regret-insertion plan for the first objective is the hint.
     ``time_limit`` covers building the hint and the model too. ``on_solution(seconds,
     value)`` is called at each CP-SAT solution of the first objective (seconds since the
@@ -461,8 +514,12 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
     units = {n: solver.mission.to_units(n, v) for n, v in (bounds or {}).items()}
     if time_limit is not None:  # the hint and the model (seconds at 100 tasks) count too
         time_limit = max(0.01, time_limit - (time.perf_counter() - began))
-    result = solver.solve(names, units, time_limit=time_limit, workers=workers, hint=hint,
-                          complete_hint=True, on_solution=on_solution)
+    fixable = len(names) == 1 and names[0] in SUMMED and not bounds and time_limit is not None
+    result = solver.solve(names, units, workers=workers, hint=hint, complete_hint=True,
+                          time_limit=OPTIMIZE_CP_SHARE * time_limit if fixable else time_limit,
+                          on_solution=on_solution)
+    if fixable and result.status in (Status.FEASIBLE, Status.UNKNOWN):
+        result = _prove_by_fixing(solver, result, hint, time_limit - result.seconds, workers)
     if len(names) == 1:
         left = None if time_limit is None else time_limit - result.seconds
         result = solver.polish(result, units, time_limit=left)

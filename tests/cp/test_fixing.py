@@ -129,3 +129,29 @@ def test_a_bound_below_the_relaxation_bars_every_pair(name):
     fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), duals.bound - 1.0)
     assert fixing.barred == frozenset(mission.x)
     assert solver.solve(("distance_nm",), fixing=fixing).status == Status.INFEASIBLE
+
+
+@pytest.mark.parametrize("seed", SEEDS[:3])
+def test_optimize_proves_by_the_levels_what_cp_sat_left_open(seed, monkeypatch):
+    """`optimize` with CP-SAT's share cut to nothing (its solve ends on the hint,
+    unproven): the fixing levels prove the brute force's optimum of each summed
+    objective."""
+    import mpp.cp.fixing as fixing_module
+    import mpp.cp.solve as solve_module
+
+    monkeypatch.setattr(solve_module, "OPTIMIZE_CP_SHARE", 0.0)
+    calls = []
+    original = fixing_module.levels
+
+    def spy(*args, **kwargs):
+        calls.append(args[2].name)
+        yield from original(*args, **kwargs)
+
+    monkeypatch.setattr(fixing_module, "levels", spy)
+    instance, _, found = _feasible_mission(seed)
+    for name in SUMMED:
+        result = solve_module.optimize(instance, name, time_limit=60)
+        assert result.status == Status.OPTIMAL, name
+        assert result.value == pytest.approx(found.optima[name], rel=1e-6, abs=1e-9), name
+        assert evaluate(instance, result.plan).feasible
+    assert calls == list(SUMMED)
