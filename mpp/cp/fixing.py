@@ -138,7 +138,7 @@ class Level(NamedTuple):
 
 def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
            hint: Plan | None = None, deadline: float | None = None,
-           workers: int | None = None) -> Iterator[Level]:
+           workers: int | None = None, min_barred: float = 0.0) -> Iterator[Level]:
     """CP-SAT minimises ``duals.name`` over the plans of the mission at most a level,
     fixed and cut by `Fixing`. The level starts `FIXING_STEP` (relative) above the
     duals' bound L and doubles its distance to L while CP-SAT proves it has no plan, up
@@ -146,7 +146,8 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
     there makes it the optimum. A level with a plan, proven or cut short by
     ``deadline`` (`time.monotonic`), is the last. The fewer plans a level keeps, the
     more pairs it bars, so the low levels are proven fast where L is close to the
-    optimum."""
+    optimum. Nothing is solved if the first level bars fewer than ``min_barred`` of
+    the (task, UAV) pairs: there CP-SAT rarely proves a level (`docs/benchmarks.md`)."""
     def left() -> float:
         return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
 
@@ -156,6 +157,8 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
     while left() > 0:
         most = min(best, duals.bound + step * abs(duals.bound))
         fixing = fix(solver.mission, duals, through, most)
+        if step == FIXING_STEP and len(fixing.barred) < min_barred * len(solver.mission.x):
+            return
         result = solver.solve((duals.name,), fixing=fixing, hint=hint if most >= best else None,
                               complete_hint=most >= best, workers=workers,
                               time_limit=None if deadline is None else max(0.01, left()))

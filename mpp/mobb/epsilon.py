@@ -327,7 +327,7 @@ class _Search:
             return
         hint, _ = self._hint(first, {})
         for level in levels(self.solver, relaxations.columns, duals, min(known), hint,
-                            deadline, self.workers):
+                            deadline, self.workers, FIXING_MIN_BARRED):
             self.subsolves += 1
             status = level.result.status
             log.info("fixing: %s >= %.6g over every plan (level %.6g: %s; %d of %d pairs "
@@ -435,6 +435,12 @@ takes 3-17 s at 18 tasks and 22-143 s at 25 when started from the sweep's plans;
 quarter it did not always finish at 25 (`docs/benchmarks.md`, "Where the 25-task gap
 comes from")."""
 
+
+FIXING_MIN_BARRED = 1 / 3
+"""`_Search.lift_by_fixing` solves no level if the first bars fewer pairs than this
+share: on the 25-task rung its levels were proven where they barred 42 % (t25_s2) and
+cut short, taking the makespan caps' time, where they barred 5-22 % (t25_s1, t25_s3;
+`docs/benchmarks.md`)."""
 
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that

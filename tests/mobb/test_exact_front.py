@@ -258,11 +258,14 @@ def test_the_logged_certificate_steps_hold_for_the_brute_force_front(caplog):
         max(b for b, cap in stated if cap == math.inf), rel=1e-5)
 
 
-def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses():
+@pytest.mark.parametrize("min_barred", [0.0, 1.0])
+def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
+        min_barred, monkeypatch):
     """A random mission whose route relaxation stays below its distance optimum (by
     0.6 %), known only by its fastest plan: `lift_by_fixing` finds the brute force's
     distance optimum, keeps it as a point and lifts the ideal distance to it (within
-    the model's resolution), never above it."""
+    the model's resolution), never above it. Required to bar every pair at its first
+    level, it solves nothing and leaves the ideal point and the points as they were."""
     import random
 
     from random_missions import brute, small_mission
@@ -278,7 +281,11 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses()
     lifted = relaxations.bounds(search.objectives)["distance_nm"]
     assert lifted < optimum * (1 - 1e-3)  # what the relaxation alone leaves open
     search.ideal[0] = lifted
+    monkeypatch.setattr(epsilon, "FIXING_MIN_BARRED", min_barred)
     search.lift_by_fixing(relaxations, None)
+    if min_barred == 1.0:
+        assert (search.ideal[0], search.found, search.subsolves) == (lifted, {}, 0)
+        return
     resolution = search.solver.mission.resolution("distance_nm")
     assert optimum - 2 * resolution <= search.ideal[0] <= optimum * (1 + 1e-9)
     assert min(r.objectives["distance_nm"] for r in search.found.values()) == pytest.approx(
