@@ -132,26 +132,20 @@ def test_a_bound_below_the_relaxation_bars_every_pair(name):
 
 
 @pytest.mark.parametrize("seed", SEEDS[:3])
-def test_optimize_proves_by_the_levels_what_cp_sat_left_open(seed, monkeypatch):
-    """`optimize` with CP-SAT's share cut to nothing (its solve ends on the hint,
-    unproven): the fixing levels prove the brute force's optimum of each summed
+def test_optimize_proves_by_the_levels_what_cp_sat_left_open(seed):
+    """`optimize`'s way on when CP-SAT left an objective unproven without a plan
+    (`_prove_by_fixing` from the hint alone, here the brute force's fastest plan): the
+    relaxation and the fixing levels prove the brute force's optimum of each summed
     objective."""
-    import mpp.cp.fixing as fixing_module
-    import mpp.cp.solve as solve_module
+    from mpp.cp.solve import Result, _prove_by_fixing
 
-    monkeypatch.setattr(solve_module, "OPTIMIZE_CP_SHARE", 0.0)
-    calls = []
-    original = fixing_module.levels
-
-    def spy(*args, **kwargs):
-        calls.append(args[2].name)
-        yield from original(*args, **kwargs)
-
-    monkeypatch.setattr(fixing_module, "levels", spy)
     instance, _, found = _feasible_mission(seed)
+    solver = Solver(instance)
+    hint = found.plans["makespan_h"]
     for name in SUMMED:
-        result = solve_module.optimize(instance, name, time_limit=60)
+        unknown = Result(Status.UNKNOWN, (name,), None, None, None, None, None, 0.0)
+        result = _prove_by_fixing(solver, unknown, hint, 60.0, None)
         assert result.status == Status.OPTIMAL, name
         assert result.value == pytest.approx(found.optima[name], rel=1e-6, abs=1e-9), name
+        assert result.bound <= result.value
         assert evaluate(instance, result.plan).feasible
-    assert calls == list(SUMMED)
