@@ -268,7 +268,8 @@ class _Search:
         """For a front cut short, where no sub-solve proved the ideal: raise the ideal
         point of summed objectives to the routing and route relaxations' bounds
         (`mpp.cp.columns`, its columns started from the plans found and hinted) and
-        fly the routes' best choice (`route_plan`) unless a point attains the bound;
+        fly the routes' best choice (`route_plan`) unless a point attains the bound,
+        lift it by the fixing levels (`lift_by_fixing`) unless a point attains it;
         then, for (summed, makespan) fronts, add the route relaxation's statements
         under makespan caps (`lift_by_makespan`); until ``deadline``."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
