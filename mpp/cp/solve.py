@@ -442,6 +442,11 @@ OPTIMIZE_CP_SHARE = 0.4
 not prove the optimum, the rest goes to the route relaxation and the fixing levels
 (`_prove_by_fixing`)."""
 
+FIXING_FROM_SECONDS = 120.0
+"""The least time limit for which `optimize` keeps time for the fixing levels: with 20 s
+the route relaxation and the levels prove nothing at 12-25 tasks, and CP-SAT's 8 s
+found no plan at all on two 25-task missions (`docs/benchmarks.md`)."""
+
 RELAXATION_SHARE = 0.4
 """Share of `_prove_by_fixing`'s time for the route relaxation (the levels get the rest)."""
 
@@ -492,9 +497,10 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
     """The best plan for ``objective`` (a name or a lexicographic list of names), with
     every objective in ``bounds`` at most its value; the plan is checked by `evaluate`.
     A proven optimum of one objective is polished (`Solver.polish`): the best true value
-    among the plans within the model's resolution of it. With a ``time_limit`` and no
-    ``bounds``, a summed objective that CP-SAT has not proven within
-    `OPTIMIZE_CP_SHARE` of it goes on to the route relaxation's fixing levels
+    among the plans within the model's resolution of it. With a ``time_limit`` of at
+    least `FIXING_FROM_SECONDS` and no ``bounds``, a summed objective that CP-SAT has
+    not proven within `OPTIMIZE_CP_SHARE` of it goes on to the route relaxation's fixing
+    levels
     (`_prove_by_fixing`): at 18 tasks they prove optima that CP-SAT alone does not.
     Without a ``hint``, the regret-insertion plan for the first objective is the hint.
     ``time_limit`` covers building the hint and the model too. ``on_solution(seconds,
@@ -514,7 +520,8 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
     units = {n: solver.mission.to_units(n, v) for n, v in (bounds or {}).items()}
     if time_limit is not None:  # the hint and the model (seconds at 100 tasks) count too
         time_limit = max(0.01, time_limit - (time.perf_counter() - began))
-    fixable = len(names) == 1 and names[0] in SUMMED and not bounds and time_limit is not None
+    fixable = (len(names) == 1 and names[0] in SUMMED and not bounds
+               and time_limit is not None and time_limit >= FIXING_FROM_SECONDS)
     result = solver.solve(names, units, workers=workers, hint=hint, complete_hint=True,
                           time_limit=OPTIMIZE_CP_SHARE * time_limit if fixable else time_limit,
                           on_solution=on_solution)
