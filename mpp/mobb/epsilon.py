@@ -149,11 +149,18 @@ class _Search:
                     self.found.pop(k, None)
             if cut:
                 self.unrefined.add(key)
-            if key not in self.found:
-                self.found[key] = result
-                if self.on_point is not None:
-                    self.on_point(result)
+            self._keep(key, result)
         return result
+
+    def _keep(self, key: tuple[int, ...], result: Result) -> bool:
+        """Keep ``result`` as the point of ``key`` unless one is kept there already, and
+        tell ``on_point``; whether it is new."""
+        if key in self.found:
+            return False
+        self.found[key] = result
+        if self.on_point is not None:
+            self.on_point(result)
+        return True
 
     def no_worse(self, a: tuple[int, ...], b: tuple[int, ...]) -> bool:
         """Whether key ``a`` is no worse than ``b``, f1 up to the lexicographic tie (a
@@ -306,11 +313,8 @@ class _Search:
         log.info("routes flown%s: %s (%.1f s)", where, "no plan" if result is None else
                  ", ".join(f"{n}={result.objectives[n]:.6g}" for n in self.objectives),
                  time.monotonic() - began)
-        if result is None or (key := self.key(result)) in self.found:
+        if result is None or not self._keep(self.key(result), result):
             return None
-        self.found[key] = result
-        if self.on_point is not None:
-            self.on_point(result)
         return tuple(result.objectives[n] for n in self.objectives)
 
     def lift_by_fixing(self, relaxations: Relaxations, deadline: float | None) -> None:
@@ -337,11 +341,8 @@ class _Search:
                      "proven" if status == Status.OPTIMAL else "cut short",
                      level.barred, len(self.solver.mission.x), level.seconds)
             self.ideal[0] = max(self.ideal[0], level.bound)
-            result = level.result
-            if result.plan is not None and (key := self.key(result)) not in self.found:
-                self.found[key] = result
-                if self.on_point is not None:
-                    self.on_point(result)
+            if level.result.plan is not None:
+                self._keep(self.key(level.result), level.result)
             if self.budget_spent():
                 return
 
