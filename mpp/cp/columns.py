@@ -8,8 +8,7 @@ can control (`mpp.cp.hall`: rows over sets of UAVs). Its columns come from one p
 problem per UAV (`mpp.cp.route_rules`), solved by CP-SAT, or by the ng-route labelling
 (`mpp.cp.labelling`) once CP-SAT's quick solves for that UAV run out of effort: the
 route of least reduced cost (its legs at their cheapest and its tasks as in the routing
-relaxation, its loiter at the least its windows force with its legs at their slowest,
-less the tasks' duals) among those that keep
+relaxation, less the tasks' duals) among those that keep
 
 - the time network: every two of its tasks at least `MissionModel.min_diff` apart, each
   leg after the task before it, flown at its fastest;
@@ -29,9 +28,9 @@ bound, even one whose pricing was cut short (the Lagrangian bound of column gene
 Lübbecke and Desrosiers 2005, "Selected topics in column generation", Operations
 Research 53(6)). Left out, so that it stays a relaxation: the Allen dependencies across
 UAVs beyond the time network, the GCSs' coverage of each route's tasks, and any loiter
-the route's windows force only with its legs flown faster than their slowest. Every
+a route's timing forces beyond what the time network forces on each leg alone. Every
 time and value is rounded towards the relaxation (a leg's least time floored, less a CP
-unit, its most ceiled, plus two; costs floored in `COST_SCALE` units).
+unit; costs floored in `COST_SCALE` units).
 """
 
 from __future__ import annotations
@@ -49,16 +48,12 @@ from mpp.cp.floors import SUMMED
 from mpp.cp.labelling import MAX_TASKS, Labelling
 from mpp.cp.model import DEPOT, MissionModel
 from mpp.cp.relaxation import BOUND_DERATE, RoutingLP
-from mpp.cp.route_rules import RouteRules, route_costs, route_rules
+from mpp.cp.route_rules import RouteRules, route_rules
 from mpp.evaluate import evaluate
 from mpp.model import Plan
 
 COST_SCALE = 1000
 """Pricing costs are integers: the objective's units times this, floored."""
-
-LOITER_STEP = 100
-"""CP time units of loiter the CP-SAT pricing counts as one: a unit's cost in
-`COST_SCALE` units floors to nothing (a unit is seconds or less)."""
 
 QUICK_EFFORT = 1.0
 """CP-SAT's deterministic time for a first pricing solve (about seconds)."""
@@ -122,6 +117,19 @@ def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
     return routes
 
 
+def route_costs(relaxation: RoutingLP, rules: RouteRules, name: str,
+                duals: Sequence[float] | None = None
+                ) -> tuple[dict[tuple[int, int], float], list[float]]:
+    """What each of ``rules``' legs and tasks costs a route in ``name`` (as the routing
+    relaxation: the leg at its cheapest), each task less its dual if ``duals`` are
+    given."""
+    u = rules.u
+    legs = {leg: relaxation.cheapest[u, *leg][name] for leg in rules.least}
+    tasks = [relaxation.task_cost[t, u][name] - (0.0 if duals is None else duals[t])
+             for t in rules.tasks]
+    return legs, tasks
+
+
 def _enters(value: float, reduced: float) -> bool:
     """Whether a route of cost ``value`` and ``reduced`` cost (less every dual it meets)
     would enter the master: negative beyond the LP's tolerance."""
@@ -144,10 +152,6 @@ class _Pricing:
             start.append(m.new_int_var(early, late, ""))
         for (a, b), least in rules.apart.items():
             m.add(start[b] - start[a] >= least)
-        self.loiter = [m.new_int_var(0, rules.horizon // LOITER_STEP, "") for _ in self.tasks]
-        """The loiter before each task in whole `LOITER_STEP`s (rounded down): at least
-        its start less the one before and the slowest leg between
-        (`RouteRules.slowest`)."""
         horizon = self.horizon = rules.horizon
         departure = m.new_int_var(0, horizon, "")
         back = self.back = m.new_int_var(0, horizon, "")
@@ -163,8 +167,6 @@ class _Pricing:
                 m.add(back >= start[i - 1] + least).only_enforce_if(lit)
             else:
                 m.add(start[j - 1] >= start[i - 1] + least).only_enforce_if(lit)
-                m.add(LOITER_STEP * self.loiter[j - 1] >= start[j - 1] - start[i - 1]
-                      - rules.slowest[i, j] - LOITER_STEP + 1).only_enforce_if(lit)
         m.add_circuit(circuit)
         for budget in rules.budgets:
             m.add(sum(budget.legs[leg] * lit for leg, lit in self.legs.items())
@@ -181,12 +183,11 @@ class _Pricing:
 
     def _terms(self, name: str, duals: Sequence[float] | None = None
                ) -> list[tuple[float, cp_model.IntVar]]:
-        """What each leg, task and unit of loiter costs the route in ``name``
-        (`route_costs`), each task less its dual if ``duals`` are given."""
-        costs = route_costs(self.relaxation, self.rules, name, duals)
-        return ([(costs.legs[leg], lit) for leg, lit in self.legs.items()]
-                + list(zip(costs.tasks, self.visit, strict=True))
-                + [(costs.loiter * LOITER_STEP, steps) for steps in self.loiter])
+        """What each leg and task costs the route in ``name`` (`route_costs`), less the
+        task's dual if ``duals`` are given."""
+        legs, tasks = route_costs(self.relaxation, self.rules, name, duals)
+        return [(legs[leg], lit) for leg, lit in self.legs.items()] + list(
+            zip(tasks, self.visit, strict=True))
 
     def price(self, name: str, duals: Sequence[float], once: float, effort: float,
               seconds: float, back_by: int | None = None) -> Answer:
@@ -203,7 +204,6 @@ class _Pricing:
         met = _Routes(self, costs, duals, once, effort <= QUICK_EFFORT)
         status = self.solver.solve(self.model, met)
         trivial = sum(min(0, c) for c, _ in terms)  # every task of negative cost, no leg
-        # (the loiter's terms are never negative)
         exhausted = status != cp_model.OPTIMAL and not met.enough
         if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             return Answer(trivial / COST_SCALE, [], False, exhausted)
@@ -218,9 +218,9 @@ class _Pricing:
         routes that fly its k-th task (back by ``back_by`` CP units, if given): CP-SAT's
         bound within ``effort`` deterministic time, infinity if there is no such route."""
         model = self.model.clone()
-        own = model.get_int_var_from_proto_index
-        model.minimize(sum(math.floor(COST_SCALE * value) * own(var.index)
-                           for value, var in self._terms(name, duals)))
+        own = model.get_bool_var_from_proto_index
+        model.minimize(sum(math.floor(COST_SCALE * value) * own(lit.index)
+                           for value, lit in self._terms(name, duals)))
         latest = self.horizon if back_by is None else max(0, min(self.horizon, back_by))
         model.proto.variables[self.back.index].domain[1] = latest
         model.add(own(self.visit[k].index) == 1)
@@ -261,7 +261,7 @@ class _Routes(cp_model.CpSolverSolutionCallback):
     def on_solution_callback(self) -> None:
         tasks = frozenset(t for t, v in zip(self.pricing.tasks, self.pricing.visit, strict=True)
                           if self.boolean_value(v))
-        value = sum(c * self.value(var) for c, var in self.costs)
+        value = sum(c for c, lit in self.costs if self.boolean_value(lit))
         if _enters(value, value - sum(self.duals[t] for t in tasks) - self.once):
             self.routes.append((tasks, value, self.value(self.pricing.back)))
             if self.quick and len(self.routes) >= ROUTES_PER_SOLVE:
@@ -497,7 +497,7 @@ class ColumnGeneration:
         if labelling is None:
             return None
         rules = labelling.rules
-        priced = labelling.price(route_costs(self.relaxation, rules, name, duals), back_by,
+        priced = labelling.price(*route_costs(self.relaxation, rules, name, duals), back_by,
                                  deadline)
         if priced is None:
             return None

@@ -27,19 +27,17 @@ SUMMED = ("flight_time_h", "distance_nm", "fuel_kg", "cost")
 """The objectives that are sums over the UAVs' legs and tasks."""
 
 
-def leg_values(mission: MissionModel, forced_loiter: bool = True) -> dict[str, np.ndarray]:
+def leg_values(mission: MissionModel) -> dict[str, np.ndarray]:
     """For each arc of ``mission.arcs`` (in order), the least each summed objective counts
-    for it: its leg, and unless ``forced_loiter`` is False the loiter the time network
-    forces before the next task (``wait_units``, less its CP rounding: at most a unit
-    for each difference constraint and start offset on the way)."""
+    for it: its leg, and the loiter the time network forces before the next task
+    (``wait_units``, less its CP rounding: at most a unit for each difference constraint
+    and start offset on the way)."""
     inst, arcs = mission.instance, mission.arcs
     uav = np.array([a.u for a in arcs], dtype=np.int64)
     hours = np.array([a.hours for a in arcs], dtype=float)
     length = np.array([a.length_nm for a in arcs], dtype=float)
     wait_units = np.array([a.wait_units for a in arcs], dtype=float)
     wait_h = np.maximum(0.0, wait_units - len(inst.tasks) - 4) * mission.time_unit_h
-    if not forced_loiter:
-        wait_h[:] = 0.0
     burn = np.array([inst.uavs[a.u].profiles[a.profile].fuel_rate_kg_h for a in arcs],
                     dtype=float)
     loiter_speed = np.array([u.loiter.speed_kt for u in inst.uavs])[uav]

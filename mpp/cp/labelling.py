@@ -9,19 +9,9 @@ start, and the latest departure ``D`` that keeps every window. Any departure d <
 then starts the last task at max(E, d + L), so the least span of the route closed by a
 return leg of least time l is max(E - d, L) + l at the latest d that the return cap
 allows (Savelsbergh 1992, "The vehicle routing problem with time windows: minimizing
-route duration", ORSA Journal on Computing 4(2)).
-
-Its cost counts the loiter the windows force: between the starts of two of its tasks
-a and b, the route flies its legs (at most ``slowest`` each) and tasks, and loiters
-for the rest of at least b's earliest start less a's latest, and between two
-consecutive tasks at least their least difference (`RouteRules.apart`) less the
-slowest leg. The loiter of disjoint stretches adds up, so the cost counts the best
-sum over the stretches so far (``B``), kept by one more number, ``R``: the most that
-a stretch open at some earlier task may still force, less B and the slowest time
-flown since (a stretch closing at task j forces R + early_j, less the slowest time to
-j); a smaller R never forces more. Labels are extended visit by visit; one at a task
-dominates another there when it is no worse in every number, has made no more
-visits, and its memory is a subset.
+route duration", ORSA Journal on Computing 4(2)). Labels are extended visit by visit;
+one at a task dominates another there when it is no worse in every number, has made no
+more visits, and its memory is a subset.
 
 The memory makes the routes ng-routes (Baldacci, Mingozzi and Roberti 2011, "New route
 relaxation and pricing strategies for the vehicle routing problem", Operations Research
@@ -37,14 +27,14 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from itertools import pairwise
 from typing import NamedTuple
 
 import numpy as np
 
 from mpp.cp.model import DEPOT, longest_paths
-from mpp.cp.route_rules import RESOURCES, RouteCosts, RouteRules
+from mpp.cp.route_rules import RESOURCES, RouteRules
 
 NG_SIZE = 8
 """A task's neighbourhood: itself and its nearest tasks (by leg distance)."""
@@ -63,9 +53,6 @@ MAX_TASKS = 62
 
 _BLOCK = 512
 """Labels compared at once in the dominance test (memory is block x labels)."""
-
-_SPENT = 5
-"""A label's keys: cost, E, L, -D, R, then what it spent of each budget."""
 
 
 class Priced(NamedTuple):
@@ -97,13 +84,6 @@ class Labelling:
         for k in rules.barred:
             arc[k + 1, :] = arc[:, k + 1] = False
         self.least, self.arc = least, arc
-        slowest = np.zeros((size, size), dtype=np.int64)
-        forced = np.zeros((size, size), dtype=np.int64)
-        for (i, j), value in rules.slowest.items():
-            slowest[i, j] = value
-            if (i - 1, j - 1) in rules.apart:
-                forced[i, j] = max(0, rules.apart[i - 1, j - 1] - value)
-        self.slowest, self.forced = slowest, forced
         self.early = np.array([0, *rules.early], dtype=np.int64)
         self.late = np.array([rules.horizon, *rules.late], dtype=np.int64)
         spend = np.zeros((len(rules.budgets), size, size), dtype=np.int64)
@@ -142,23 +122,23 @@ class Labelling:
                     self.near[v + 1] |= 1 << t
         return grew
 
-    def price(self, costs: RouteCosts, back_by: int | None = None,
-              deadline: float = math.inf) -> Priced | None:
+    def price(self, legs: Mapping[tuple[int, int], float], tasks: Sequence[float],
+              back_by: int | None = None, deadline: float = math.inf) -> Priced | None:
         """The least reduced cost of the routes back by ``back_by`` CP units (if given)
-        where leg (i, j) costs ``costs.legs[i, j]``, visiting the k-th task
-        ``costs.tasks[k]`` (its cost less its dual) and each unit of forced loiter
-        ``costs.loiter``; None if the labels outgrow `MAX_LABELS` or the ``deadline``
-        (`time.monotonic`) comes first. While the least is a route with a cycle, the
-        neighbourhoods grow and the labelling runs again (at most `MAX_GROWTH` times)."""
+        where leg (i, j) costs ``legs[i, j]`` and visiting the k-th task ``tasks[k]``
+        (its cost less its dual); None if the labels outgrow `MAX_LABELS` or the
+        ``deadline`` (`time.monotonic`) comes first. While the least is a route with a
+        cycle, the neighbourhoods grow and the labelling runs again (at most
+        `MAX_GROWTH` times)."""
         size = self.size
         cost = np.full((size, size), np.inf)
-        for (i, j), value in costs.legs.items():
+        for (i, j), value in legs.items():
             if self.arc[i, j]:
-                cost[i, j] = value + (costs.tasks[j - 1] if j != DEPOT else 0.0)
+                cost[i, j] = value + (tasks[j - 1] if j != DEPOT else 0.0)
         back = self.rules.horizon if back_by is None else min(self.rules.horizon, back_by)
         to_go = self._to_go(cost)
         for _ in range(MAX_GROWTH):
-            labelled = self._label(cost, costs.loiter, to_go, back, deadline)
+            labelled = self._label(cost, to_go, back, deadline)
             if labelled is None:
                 return None
             least, paths = labelled
@@ -175,20 +155,19 @@ class Labelling:
                     routes.append((tuple(path), rc, home))
         return Priced(least, routes)
 
-    def _label(self, cost: np.ndarray, loiter: float, to_go: np.ndarray, back: int,
-               deadline: float) -> tuple[float, list[tuple[list[int], float, int]]] | None:
+    def _label(self, cost: np.ndarray, to_go: np.ndarray, back: int, deadline: float
+               ) -> tuple[float, list[tuple[list[int], float, int]]] | None:
         """One labelling: the least reduced cost over the ng-routes back by ``back``,
         and those of negative reduced cost, best first (positions in order, reduced
         cost, least return); None if the labels outgrow `MAX_LABELS` or the
         ``deadline`` comes first."""
         size = self.size
-        # a label: node, keys (cost, E, L, -D, R, spent...), memory, parent (into history)
+        # a label: node, keys (cost, E, L, -D, spent...), memory, parent (into history)
         first = np.flatnonzero(self.arc[DEPOT, 1:]) + 1
         lo = self.least[DEPOT, first]
         keys = np.column_stack([cost[DEPOT, first], np.maximum(self.early[first], lo), lo,
-                                lo - self.late[first], -self.late[first],
-                                self.spend[:, DEPOT, first].T])
-        ok = (keys[:, 1] <= self.late[first]) & (keys[:, _SPENT:] <= self.most).all(axis=1) & (
+                                lo - self.late[first], self.spend[:, DEPOT, first].T])
+        ok = (keys[:, 1] <= self.late[first]) & (keys[:, 4:] <= self.most).all(axis=1) & (
             keys[:, 0] + to_go[size - 2, first] < 0)
         nodes, keys = first[ok], keys[ok]
         memory = np.left_shift(1, nodes - 1)
@@ -199,7 +178,7 @@ class Labelling:
         best, found, total, offset = 0.0, [], 0, 0
         for visits in range(1, size):
             nodes, keys, memory, parent = self._dominant(nodes, keys, memory, parent,
-                                                         kept, kept_memory, loiter)
+                                                         kept, kept_memory)
             total += len(nodes)
             if total > MAX_LABELS or time.monotonic() > deadline:
                 return None
@@ -209,7 +188,7 @@ class Labelling:
             found += [(offset + k, rc, home) for k, rc, home in closed]
             if visits == size - 1 or not len(nodes):
                 break
-            nodes, keys, memory, parent = self._extend(nodes, keys, memory, cost, loiter,
+            nodes, keys, memory, parent = self._extend(nodes, keys, memory, cost,
                                                        to_go[size - 2 - visits], offset)
             offset += len(history[-1][0])
         node_of = np.concatenate([h[0] for h in history])
@@ -241,7 +220,7 @@ class Labelling:
         depart = np.maximum(0, e - self.rules.span)
         ok = self.arc[nodes, DEPOT] & (span_least <= self.rules.span) & (e <= back) & (
             depart <= np.minimum(latest, back - span_least)) & (
-            (keys[:, _SPENT:] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1)
+            (keys[:, 4:] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1)
         rc = keys[:, 0] + cost[nodes, DEPOT]
         ok &= rc < 0
         returns = np.maximum(e, depart + span_least)
@@ -249,11 +228,10 @@ class Labelling:
         return (float(rc[ok].min()) if ok.any() else 0.0), closed
 
     def _extend(self, nodes: np.ndarray, keys: np.ndarray, memory: np.ndarray,
-                cost: np.ndarray, loiter: float, to_go: np.ndarray, offset: int
+                cost: np.ndarray, to_go: np.ndarray, offset: int
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Every label one visit further, where the legs, windows and budgets allow and
-        the bound ``to_go`` leaves a negative reduced cost possible; the loiter it forces
-        costs ``loiter`` a unit."""
+        the bound ``to_go`` leaves a negative reduced cost possible."""
         label, j = np.nonzero(self.arc[nodes, :])
         j_ok = j != DEPOT
         label, j = label[j_ok], j[j_ok]
@@ -265,24 +243,20 @@ class Labelling:
         e = np.maximum(self.early[j], old[:, 1] + step)
         span_least = old[:, 2] + step
         minus_latest = np.maximum(old[:, 3], span_least - self.late[j])
-        slowest = self.slowest[i, j]
-        forced = np.maximum(self.forced[i, j], old[:, 4] + self.early[j] - slowest)
-        still = np.maximum(old[:, 4] - forced - slowest, -self.late[j])
-        spent = old[:, _SPENT:] + self.spend[:, i, j].T
-        value = old[:, 0] + cost[i, j] + loiter * forced
+        spent = old[:, 4:] + self.spend[:, i, j].T
+        value = old[:, 0] + cost[i, j]
         ok = (e <= self.late[j]) & (spent <= self.most).all(axis=1) & (value + to_go[j] < 0)
-        new = np.column_stack([value, e, span_least, minus_latest, still, spent])[ok]
+        new = np.column_stack([value, e, span_least, minus_latest, spent])[ok]
         label, j, i = label[ok], j[ok], i[ok]
         remembered = (memory[label] & self.near[j]) | np.left_shift(1, j - 1)
         return j, new, remembered, offset + label
 
     def _dominant(self, nodes: np.ndarray, keys: np.ndarray, memory: np.ndarray,
                   parent: np.ndarray, kept: dict[int, np.ndarray],
-                  kept_memory: dict[int, np.ndarray], loiter: float
+                  kept_memory: dict[int, np.ndarray]
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The new labels no other label dominates (a kept one, or a new one before it in
-        lexicographic order, which is all that can), added to ``kept``; a unit of
-        loiter costs ``loiter``."""
+        lexicographic order, which is all that can), added to ``kept``."""
         order = np.lexsort((memory, *keys.T[::-1], nodes))
         nodes, keys, memory, parent = nodes[order], keys[order], memory[order], parent[order]
         alive = np.ones(len(nodes), dtype=bool)
@@ -294,10 +268,9 @@ class Labelling:
             for lo in range(a, b, _BLOCK):  # each block against the kept, then itself
                 hi = min(b, lo + _BLOCK)
                 live = lo + np.flatnonzero(~_dominated(keys[lo:hi], memory[lo:hi], kept[j],
-                                                       kept_memory[j], loiter))
+                                                       kept_memory[j]))
                 k, km = keys[live], memory[live]
-                over = _dominance(k, km, k, km, loiter) & np.tri(len(live), k=-1,
-                                                                 dtype=bool).T
+                over = _dominance(k, km, k, km) & np.tri(len(live), k=-1, dtype=bool).T
                 live = live[~over.any(axis=0)]
                 alive[lo:hi] = False
                 alive[live] = True
@@ -307,25 +280,20 @@ class Labelling:
 
 
 def _dominance(keys: np.ndarray, memory: np.ndarray, other: np.ndarray,
-               other_memory: np.ndarray, loiter: float) -> np.ndarray:
-    """``over[a, b]``: label a (``keys``, ``memory``) dominates label b of ``other``.
-    R may be worse where the cost is better by as much loiter: the loiter a label's
-    routes are yet forced grows by at most the rise in R."""
+               other_memory: np.ndarray) -> np.ndarray:
+    """``over[a, b]``: label a (``keys``, ``memory``) dominates label b of ``other``."""
     over = (memory[:, None] & ~other_memory[None, :]) == 0
-    for c in range(1, keys.shape[1]):
-        if c != 4:
-            over &= keys[:, None, c] <= other[None, :, c]
-    more = np.maximum(0.0, keys[:, None, 4] - other[None, :, 4])
-    over &= keys[:, None, 0] + loiter * more <= other[None, :, 0]
+    for c in range(keys.shape[1]):
+        over &= keys[:, None, c] <= other[None, :, c]
     return over
 
 
 def _dominated(keys: np.ndarray, memory: np.ndarray, kept: np.ndarray,
-               kept_memory: np.ndarray, loiter: float) -> np.ndarray:
+               kept_memory: np.ndarray) -> np.ndarray:
     """Which labels (``keys``, ``memory``) some ``kept`` label dominates."""
     if not len(kept):
         return np.zeros(len(keys), dtype=bool)
-    return _dominance(kept, kept_memory, keys, memory, loiter).any(axis=0)
+    return _dominance(kept, kept_memory, keys, memory).any(axis=0)
 
 
 def flown_back(rules: RouteRules, path: Sequence[int], back_by: int | None = None

@@ -60,19 +60,13 @@ class RoutingLP:
         self.lp = lp
         index = {key: k for k, key in enumerate(mission.legs)}  # (u, i, j), any profile
         of_leg = np.array([index[arc.u, arc.i, arc.j] for arc in mission.arcs], dtype=np.int64)
-
-        def cheapest(values: dict[str, np.ndarray]) -> dict[tuple[int, int, int], dict]:
-            least = {}
-            for name, of_arc in values.items():  # a leg's profiles: the least
-                least[name] = np.full(len(index), np.inf)
-                np.minimum.at(least[name], of_leg, of_arc)
-            return {key: {name: float(least[name][k]) for name in least}
-                    for key, k in index.items()}
-
-        self.cheapest = cheapest(leg_values(mission))
+        least = {}
+        for name, values in leg_values(mission).items():  # a leg's profiles: the least
+            least[name] = np.full(len(index), np.inf)
+            np.minimum.at(least[name], of_leg, values)
+        self.cheapest = {key: {name: float(least[name][k]) for name in least}
+                         for key, k in index.items()}
         """Each leg's least value of every summed objective, over its profiles."""
-        self.flying = cheapest(leg_values(mission, forced_loiter=False))
-        """The same, the loiter the time network forces on the leg left out."""
         self.y = {key: lp.NumVar(0.0, 1.0, "") for key in self.cheapest}
         self.x = {key: lp.NumVar(0.0, 1.0, "") for key in mission.x}
         self.task_cost = {(t, u): task_values(mission, t, u) for t, u in mission.x}

@@ -1,7 +1,6 @@
 """The ng-route labelling (`mpp.cp.labelling`) by hand, against CP-SAT's pricing on
 random missions (never above its optimum, exact where the two search the same routes),
-its loiter bound against each route's least loiter (a small CP-SAT model over its
-starts), and inside the column generation (still a bound below every plan)."""
+and inside the column generation (still a bound below every plan)."""
 
 from __future__ import annotations
 
@@ -9,36 +8,31 @@ import random
 from itertools import pairwise
 
 import pytest
-from ortools.sat.python import cp_model
 from random_missions import brute, small_mission
 
 import mpp.cp.labelling as labelling
-import mpp.cp.route_rules as route_rules
 from mpp.cp.columns import COST_SCALE, FULL_EFFORT, ColumnGeneration
 from mpp.cp.floors import SUMMED
 from mpp.cp.labelling import Labelling, flown_back
 from mpp.cp.model import MissionModel
 from mpp.cp.relaxation import RoutingLP
-from mpp.cp.route_rules import Budget, RouteCosts, RouteRules, route_costs
+from mpp.cp.route_rules import Budget, RouteRules
 from mpp.model import OBJECTIVES
 
 SEEDS = [f"labelling:{k}" for k in range(10)]
 
 
 def _rules(early: tuple[int, ...], late: tuple[int, ...], span: int = 10**6) -> RouteRules:
-    """A UAV whose every leg takes 10 units (at its fastest and slowest, the task before
-    it included) and whose budgets never bind."""
+    """A UAV whose every leg takes 10 units and whose budgets never bind."""
     size = len(early) + 1
     least = {(i, j): 10 for i in range(size) for j in range(size) if i != j}
-    slowest = {(i, j): 10 for i, j in least if 0 not in (i, j)}
     roomy = Budget(dict.fromkeys(least, 1), (1,) * len(early), 10**6)
-    return RouteRules(0, tuple(range(len(early))), early, late, {}, least, slowest, span,
+    return RouteRules(0, tuple(range(len(early))), early, late, {}, least, span,
                       (roomy,) * 3, (), (), frozenset(), 10**6)
 
 
-def _price(rules: RouteRules, task_costs: list[float], loiter: float = 0.0):
-    return Labelling(rules).price(RouteCosts(dict.fromkeys(rules.least, 1.0), task_costs,
-                                             loiter))
+def _price(rules: RouteRules, task_costs: list[float]):
+    return Labelling(rules).price(dict.fromkeys(rules.least, 1.0), task_costs)
 
 
 def test_flown_back_follows_the_windows_and_the_span_by_hand():
@@ -90,39 +84,9 @@ def test_a_label_that_remembers_more_does_not_dominate_one_that_forgot_by_hand()
     legs[2, 1] = 50.0  # nodes are tasks + 1
     priced = Labelling(rules)
     priced.near[1:] = [0b001, 0b010, 0b101]
-    result = priced.price(RouteCosts(legs, [-11.0, -10.0, -1.0], 0.0))
+    result = priced.price(legs, [-11.0, -10.0, -1.0])
     assert result.least == pytest.approx(-18.0)
     assert result.routes[0][0] == (1, 2, 0)
-
-
-def test_the_loiter_between_fixed_windows_is_counted_across_a_flexible_task_by_hand():
-    """Tasks 0 and 2 start at 50 and 150, task 1 anywhere, legs of 10 units at 1, tasks
-    at -50, loiter at 0.5 a unit: 0, 1, 2 loiters 150 - 50 - 20 = 80 units (-106), the
-    other orders 90 between the fixed two (-101); with task 1 at +1000, 0, 2 loiters 90
-    (-52); without a loiter cost the three orders tie at -146."""
-    rules = _rules((50, 0, 150), (50, 1000, 150))
-    priced = _price(rules, [-50.0] * 3, loiter=0.5)
-    assert priced.least == pytest.approx(-106.0)
-    assert priced.routes[0][0] == (0, 1, 2)
-    assert _price(rules, [-50.0, 1000.0, -50.0], loiter=0.5).least == pytest.approx(-52.0)
-    assert _price(rules, [-50.0] * 3).least == pytest.approx(-146.0)
-
-
-def test_a_cheaper_label_that_may_yet_be_forced_to_loiter_does_not_dominate_by_hand():
-    """Tasks A and B start at 20 exactly (one of them at most), C anywhere, D at 100; A
-    costs -53, the others -50, legs 1, loiter 0.5 a unit; every leg takes 10 units, but
-    B -> C up to 60. C remembers only itself, so at C the labels A, C and B, C share
-    their memory and every number but the cost (A's is 3 less) and the loiter they may
-    yet be forced: 100 - 20 - 20 = 60 units before D after A, 100 - 20 - 70 = 10 after
-    B. B, C, D (4 - 150 + 5 = -141) is the least, below A, C, D (4 - 153 + 30)."""
-    rules = _rules((20, 20, 0, 100), (20, 20, 1000, 100))
-    rules.slowest[2, 3] = 60  # nodes are tasks + 1
-    priced = Labelling(rules)
-    priced.near[1:] = [0b0101, 0b0110, 0b0100, 0b1100]
-    result = priced.price(RouteCosts(dict.fromkeys(rules.least, 1.0),
-                                     [-53.0, -50.0, -50.0, -50.0], 0.5))
-    assert result.least == pytest.approx(-141.0)
-    assert result.routes[0][0] == (1, 2, 3)
 
 
 def _pricings(seed: str):
@@ -136,49 +100,14 @@ def _pricings(seed: str):
 
 def _labelled(generation: ColumnGeneration, u: int, name: str, duals: list[float],
               back_by: int | None = None):
-    costs = route_costs(generation.relaxation, generation.rules(u), name, duals)
-    return Labelling(generation.rules(u)).price(costs, back_by), costs
-
-
-def _flown(costs: RouteCosts, path: tuple[int, ...]) -> float:
-    """What a route's legs and tasks cost, its loiter aside."""
-    nodes = [0, *(k + 1 for k in path), 0]
-    return sum(costs.legs[i, j] for i, j in pairwise(nodes)) + sum(costs.tasks[k] for k in path)
-
-
-def _least_loiter(rules: RouteRules, path: tuple[int, ...]) -> int:
-    """The least loiter (CP units) of a route flown in this order: its starts in their
-    windows, each leg at least its least time and at most its slowest before the UAV
-    loiters, every least difference between its tasks kept."""
-    m = cp_model.CpModel()
-    start = {k: m.new_int_var(rules.early[k], rules.late[k], "") for k in path}
-    m.add(start[path[0]] >= rules.least[0, path[0] + 1])
-    loiter = []
-    for a, b in pairwise(path):
-        m.add(start[b] - start[a] >= rules.least[a + 1, b + 1])
-        wait = m.new_int_var(0, 10**9, "")
-        m.add(wait >= start[b] - start[a] - rules.slowest[a + 1, b + 1])
-        loiter.append(wait)
-    for (a, b), least in rules.apart.items():
-        if a in start and b in start:
-            m.add(start[b] - start[a] >= least)
-    m.minimize(sum(loiter))
-    solver = cp_model.CpSolver()
-    assert solver.solve(m) == cp_model.OPTIMAL
-    return round(solver.objective_value)
-
-
-@pytest.fixture
-def no_loiter_cost(monkeypatch):
-    """Loiter costs nothing: the labelling and CP-SAT's pricing (whose loiter is counted
-    in whole `LOITER_STEP`s) then price the same legs and tasks."""
-    monkeypatch.setattr(route_rules, "loiter_rates",
-                        lambda relaxation, u: dict.fromkeys(SUMMED, 0.0))
+    relax, rules = generation.relaxation, generation.rules(u)
+    legs = {leg: relax.cheapest[u, *leg][name] for leg in rules.least}
+    tasks = [relax.task_cost[t, u][name] - duals[t] for t in rules.tasks]
+    return Labelling(rules).price(legs, tasks, back_by), legs, tasks
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_the_labelling_is_below_cp_sats_optimum_and_its_routes_keep_every_rule(
-        seed, no_loiter_cost):
+def test_the_labelling_is_below_cp_sats_optimum_and_its_routes_keep_every_rule(seed):
     """For every UAV and summed objective, with and without a return cap: the least is
     at most CP-SAT's proven optimum (less its flooring), and each route returned keeps
     every rule, costs what it reports, and is no better than that optimum."""
@@ -188,19 +117,21 @@ def test_the_labelling_is_below_cp_sats_optimum_and_its_routes_keep_every_rule(
         slack = (len(rules.tasks) + 2) / COST_SCALE
         for name in SUMMED:
             for back_by in (None, rules.horizon // 4):
-                priced, costs = _labelled(generation, u, name, duals, back_by)
+                priced, legs, tasks = _labelled(generation, u, name, duals, back_by)
                 answer = generation.pricing(u).price(name, duals, 0.0, FULL_EFFORT, 60.0, back_by)
                 assert answer.optimal
                 assert priced.least <= answer.bound + slack, (u, name)
                 for path, reduced, back in priced.routes:
-                    assert reduced == pytest.approx(_flown(costs, path))
+                    nodes = [0, *(k + 1 for k in path), 0]
+                    value = sum(legs[i, j] for i, j in pairwise(nodes)) + sum(
+                        tasks[k] for k in path)
+                    assert reduced == pytest.approx(value)
                     assert reduced >= answer.bound - slack
                     assert flown_back(rules, path, back_by) == back
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_without_rules_across_tasks_the_labelling_is_cp_sats_optimum(
-        seed, no_loiter_cost, monkeypatch):
+def test_without_rules_across_tasks_the_labelling_is_cp_sats_optimum(seed, monkeypatch):
     """Where the UAV has no least differences between tasks and no vehicle
     dependencies, and neighbourhoods hold every task, both search the same routes."""
     monkeypatch.setattr(labelling, "NG_SIZE", 64)
@@ -212,32 +143,11 @@ def test_without_rules_across_tasks_the_labelling_is_cp_sats_optimum(
             continue
         slack = (len(rules.tasks) + 2) / COST_SCALE
         for name in SUMMED:
-            priced, _ = _labelled(generation, u, name, duals)
+            priced, _, _ = _labelled(generation, u, name, duals)
             answer = generation.pricing(u).price(name, duals, 0.0, FULL_EFFORT, 60.0)
             assert priced.least == pytest.approx(answer.bound, abs=slack), (u, name)
             compared += 1
     assert compared > 0
-
-
-def test_the_loiter_a_route_is_charged_is_at_most_its_least_loiter():
-    """Each route the labelling returns is charged, beyond its legs and tasks, loiter
-    at most the least its order allows (a CP-SAT model of its starts), and exactly that
-    where its UAV has no least differences between tasks (the windows alone force it)."""
-    exact = charged = 0
-    for u, generation, duals in ((u, g, d) for g, d in map(_pricings, SEEDS)
-                                 for u in g.flyers):
-        rules = generation.rules(u)
-        for name in SUMMED:
-            priced, costs = _labelled(generation, u, name, duals)
-            for path, reduced, _ in priced.routes:
-                loiter = (reduced - _flown(costs, path)) / costs.loiter
-                least = _least_loiter(rules, path)
-                assert loiter <= least + 1e-6 * max(1, least), (u, name, path)
-                if not rules.apart:
-                    assert loiter == pytest.approx(least, abs=1e-6 * max(1, least))
-                    exact += 1
-                charged += loiter > 0.5
-    assert exact and charged, "some route was charged its loiter in full"
 
 
 @pytest.mark.parametrize("seed", SEEDS[:6])
