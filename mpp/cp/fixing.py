@@ -162,11 +162,13 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
         result = solver.solve((duals.name,), fixing=fixing, hint=hint if most >= best else None,
                               complete_hint=most >= best, workers=workers,
                               time_limit=None if deadline is None else max(0.01, left()))
-        # a plan above the level is above its bound too: the bound holds for every plan
+        # a plan above the level is above its bound too: the bound holds for every plan,
+        # as L does (a level cut short at once may prove less)
         if result.status == Status.INFEASIBLE:
             bound = most
         else:
-            bound = min(most, result.bound if result.bound is not None else -math.inf)
+            bound = max(duals.bound, min(most, -math.inf if result.bound is None
+                                         else result.bound))
         yield Level(most, bound, result, len(fixing.barred), time.monotonic() - began)
         began = time.monotonic()
         if result.status != Status.INFEASIBLE or most >= best:

@@ -42,7 +42,15 @@ from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
 from mpp.front import Front, nondominated
-from mpp.mobb.region import INF, LowerBoundSet, cap_to_lift, certified_gap, inside, split
+from mpp.mobb.region import (
+    INF,
+    LowerBoundSet,
+    cap_to_lift,
+    caps_may_lower_gap,
+    certified_gap,
+    inside,
+    split,
+)
 from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
 log = logging.getLogger("mpp.mobb")
@@ -278,7 +286,9 @@ class _Search:
         fly the routes' best choice (`route_plan`) unless a point attains the bound,
         lift it by the fixing levels (`lift_by_fixing`) unless a point attains it;
         then, for (summed, makespan) fronts, add the route relaxation's statements
-        under makespan caps (`lift_by_makespan`); until ``deadline``."""
+        under makespan caps (`lift_by_makespan`); until ``deadline``. The levels get
+        `FIXING_SHARE` of the time where caps follow that may lower the certified gap
+        (`caps_may_lower_gap`), all of it otherwise."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
@@ -290,10 +300,13 @@ class _Search:
             self.ideal[i] = max(self.ideal[i], bounds.get(name, 0.0))
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
+        capped = self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",)
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
-            stop = None if deadline is None else time.monotonic() + FIXING_SHARE * _left(deadline)
+            share = FIXING_SHARE if capped and caps_may_lower_gap(
+                self.known(), self.lower_bound_set().corners, self.ideal[0]) else 1.0
+            stop = None if deadline is None else time.monotonic() + share * _left(deadline)
             self.lift_by_fixing(relaxations, stop)
-        if self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",):
+        if capped:
             self.lift_by_makespan(relaxations, deadline)
 
     def fly_routes(self, relaxations: Relaxations, bounds: dict[str, int],
@@ -446,7 +459,8 @@ cut short, taking the makespan caps' time, where they barred 5-22 % (t25_s1, t25
 
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that
-`_Search.lift_by_fixing` may spend (the makespan caps get the rest)."""
+`_Search.lift_by_fixing` may spend when makespan caps follow that may lower the
+certified gap (they get the rest); otherwise it may spend all of it."""
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,

@@ -91,6 +91,19 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
     return None if value == float("inf") else value
 
 
+def caps_may_lower_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
+                       ideal_first: float) -> bool:
+    """Whether a statement "every plan with f2 <= b has f1 >= LB" may lower ``front``'s
+    certified gap: not where the gap is already the least f1's excess over the ideal
+    ``ideal_first`` (each such statement leaves a corner at the ideal f1 above b, over
+    which every point's excess is at least that; only a higher ideal or a plan of less
+    f1 lowers it)."""
+    gap = certified_gap(front, corners)
+    if gap is None or not front or ideal_first <= 0:
+        return True
+    return gap > min(p[0] for p in front) / ideal_first - 1 + 1e-12
+
+
 def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
                 step: float, tried: Iterable[float] = (), below: float = math.inf
                 ) -> float | None:

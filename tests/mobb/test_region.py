@@ -10,6 +10,7 @@ from mpp.mobb.region import (
     INF,
     LowerBoundSet,
     cap_to_lift,
+    caps_may_lower_gap,
     certified_gap,
     inside,
     point_bound,
@@ -106,3 +107,36 @@ def test_cap_to_lift_balances_the_two_corners_a_cap_leaves():
     assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3, below=4.995) is None
     assert cap_to_lift([(100, 10)], [(90, 10)], 1e-3) is None
     assert cap_to_lift([], [(90, 4)], 1e-3) is None
+
+
+def test_caps_may_lower_gap_by_hand():
+    """Ideal (90, 4), front (100, 10), (120, 5): the gap is 1/3 ((120, 5) at the corner),
+    above the least f1's 1/9 over the ideal, and the cap below 10 with a bound of 108
+    lowers it to 1/4. With the front (100, 3) alone the gap is its 1/9: no cap can."""
+    corners = [(90, 4)]
+    assert caps_may_lower_gap([(100, 10), (120, 5)], corners, 90)
+    lower = LowerBoundSet((90, 4))
+    lower.cut((None, 9.99), 108)
+    assert certified_gap([(100, 10), (120, 5)], lower.corners) == pytest.approx(0.25)
+    assert not caps_may_lower_gap([(100, 3)], corners, 90)
+
+
+front2 = st.lists(st.tuples(st.integers(10, 40), st.integers(1, 30)), min_size=1, max_size=6)
+cuts2 = st.lists(st.tuples(st.integers(1, 31), st.integers(0, 60)), max_size=4)
+
+
+@given(front2, cuts2, cuts2)
+def test_where_caps_may_not_lower_the_gap_no_cap_does(front, before, caps):
+    """Any lower bound set from an ideal and capped statements; where
+    `caps_may_lower_gap` says no, no further statements "f2 <= b: f1 >= LB" (any LB at
+    least the ideal f1) lower the certified gap."""
+    ideal = (10, 1)
+    lower = LowerBoundSet(ideal)
+    for cap, lift in before:
+        lower.cut((None, cap), ideal[0] + lift)
+    if caps_may_lower_gap(front, lower.corners, ideal[0]):
+        return
+    gap = certified_gap(front, lower.corners)
+    for cap, lift in caps:
+        lower.cut((None, cap), ideal[0] + lift)
+        assert certified_gap(front, lower.corners) >= gap - 1e-12
