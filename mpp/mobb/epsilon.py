@@ -304,6 +304,10 @@ class _Search:
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
             share = FIXING_SHARE if capped and caps_may_lower_gap(
                 self.known(), self.lower_bound_set().corners, self.ideal[0]) else 1.0
+            if capped and share == 1.0:
+                log.info("fixing: the certified gap is the least %s's over its bound, "
+                         "which no makespan cap lowers: the levels get all the time left",
+                         self.objectives[0])
             stop = None if deadline is None else time.monotonic() + share * _left(deadline)
             self.lift_by_fixing(relaxations, stop)
         if capped:
