@@ -46,8 +46,8 @@ from mpp.mobb.region import (
     INF,
     LowerBoundSet,
     cap_to_lift,
-    caps_may_lower_gap,
     certified_gap,
+    gap_floor_under_caps,
     inside,
     split,
 )
@@ -288,7 +288,7 @@ class _Search:
         then, for (summed, makespan) fronts, add the route relaxation's statements
         under makespan caps (`lift_by_makespan`); until ``deadline``. The levels get
         `FIXING_SHARE` of the time where caps follow that may lower the certified gap
-        (`caps_may_lower_gap`), all of it otherwise."""
+        (`_caps_may_lower_gap`), all of it otherwise."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
@@ -302,16 +302,23 @@ class _Search:
             self.fly_routes(relaxations, {}, deadline)
         capped = self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",)
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
-            share = FIXING_SHARE if capped and caps_may_lower_gap(
-                self.known(), self.lower_bound_set().corners, self.ideal[0]) else 1.0
-            if capped and share == 1.0:
-                log.info("fixing: the certified gap is the least %s's over its bound, "
-                         "which no makespan cap lowers: the levels get all the time left",
-                         self.objectives[0])
+            share = FIXING_SHARE if capped and self._caps_may_lower_gap() else 1.0
             stop = None if deadline is None else time.monotonic() + share * _left(deadline)
             self.lift_by_fixing(relaxations, stop)
         if capped:
             self.lift_by_makespan(relaxations, deadline)
+
+    def _caps_may_lower_gap(self) -> bool:
+        """Whether makespan caps may lower the certified gap of the points known: not
+        where it is already the least that caps can leave (`gap_floor_under_caps`)."""
+        known, corners = self.known(), self.lower_bound_set().corners
+        gap = certified_gap(known, corners)
+        floor = gap_floor_under_caps(known, corners, self.ideal[0])
+        lower = gap is None or gap > floor + 1e-9
+        log.info("fixing: certified gap %s, at least %.4g %% under any makespan caps: the "
+                 "levels get %s of the time left", "unbounded" if gap is None else
+                 f"{100 * gap:.4g} %", 100 * floor, "half" if lower else "all")
+        return lower
 
     def fly_routes(self, relaxations: Relaxations, bounds: dict[str, int],
                    deadline: float | None) -> tuple[float, ...] | None:

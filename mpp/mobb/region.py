@@ -91,17 +91,19 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
     return None if value == float("inf") else value
 
 
-def caps_may_lower_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
-                       ideal_first: float) -> bool:
-    """Whether a statement "every plan with f2 <= b has f1 >= LB" may lower ``front``'s
-    certified gap: not where the gap is already the least f1's excess over the ideal
-    ``ideal_first`` (each such statement leaves a corner at the ideal f1 above b, over
-    which every point's excess is at least that; only a higher ideal or a plan of less
-    f1 lowers it)."""
-    gap = certified_gap(front, corners)
-    if gap is None or not front or ideal_first <= 0:
-        return True
-    return gap > min(p[0] for p in front) / ideal_first - 1 + 1e-12
+def gap_floor_under_caps(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
+                         ideal_first: float) -> float:
+    """Two objectives: the least certified gap of ``front`` that statements "every plan
+    with f2 <= b has f1 >= LB" (LB finite, at least the ideal ``ideal_first``) can
+    leave. Each leaves a corner at the ideal f1 above b, and for each corner one at its
+    f2: every point stays at least its f1 excess over the first and its f2 excess over
+    the second."""
+    if not front or ideal_first <= 0:
+        return 0.0
+    ideal = min(p[0] for p in front) / ideal_first - 1
+    second = max((min(max(0.0, p[1] / c[1] - 1) for p in front) for c in corners if c[1] > 0),
+                 default=0.0)
+    return max(ideal, second)
 
 
 def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],

@@ -10,8 +10,8 @@ from mpp.mobb.region import (
     INF,
     LowerBoundSet,
     cap_to_lift,
-    caps_may_lower_gap,
     certified_gap,
+    gap_floor_under_caps,
     inside,
     point_bound,
     split,
@@ -109,34 +109,42 @@ def test_cap_to_lift_balances_the_two_corners_a_cap_leaves():
     assert cap_to_lift([], [(90, 4)], 1e-3) is None
 
 
-def test_caps_may_lower_gap_by_hand():
-    """Ideal (90, 4), front (100, 10), (120, 5): the gap is 1/3 ((120, 5) at the corner),
-    above the least f1's 1/9 over the ideal, and the cap below 10 with a bound of 108
-    lowers it to 1/4. With the front (100, 3) alone the gap is its 1/9: no cap can."""
-    corners = [(90, 4)]
-    assert caps_may_lower_gap([(100, 10), (120, 5)], corners, 90)
+def test_gap_floor_under_caps_by_hand():
+    """Ideal (90, 4), front (100, 10), (120, 5): the gap is 1/3 ((120, 5) at the corner);
+    the least f1 is 1/9 over the ideal and the least f2 1/4 over the corner's, so caps
+    leave at least 1/4, and the cap below 10 with a bound of 108 reaches it. The front
+    (100, 3) alone: its 1/9 is the floor."""
+    front = [(100, 10), (120, 5)]
+    assert certified_gap(front, [(90, 4)]) == pytest.approx(1 / 3)
+    assert gap_floor_under_caps(front, [(90, 4)], 90) == pytest.approx(0.25)
     lower = LowerBoundSet((90, 4))
     lower.cut((None, 9.99), 108)
-    assert certified_gap([(100, 10), (120, 5)], lower.corners) == pytest.approx(0.25)
-    assert not caps_may_lower_gap([(100, 3)], corners, 90)
+    assert certified_gap(front, lower.corners) == pytest.approx(0.25)
+    assert gap_floor_under_caps([(100, 3)], [(90, 4)], 90) == pytest.approx(1 / 9)
 
 
 front2 = st.lists(st.tuples(st.integers(10, 40), st.integers(1, 30)), min_size=1, max_size=6)
-cuts2 = st.lists(st.tuples(st.integers(1, 31), st.integers(0, 60)), max_size=4)
+cuts2 = st.lists(st.tuples(st.integers(1, 31), st.integers(0, 3)), max_size=4)
+
+
+def _cut(lower: LowerBoundSet, front, cap: int, weaken: int, ideal: int) -> None:
+    """The statement "f2 <= cap: f1 >= LB", LB the least f1 of the front under the cap
+    (100 without one) less ``weaken``, at least the ideal: as a relaxation gives."""
+    least = min((p[0] for p in front if p[1] <= cap), default=100)
+    lower.cut((None, cap), max(ideal, least - weaken))
 
 
 @given(front2, cuts2, cuts2)
-def test_where_caps_may_not_lower_the_gap_no_cap_does(front, before, caps):
-    """Any lower bound set from an ideal and capped statements; where
-    `caps_may_lower_gap` says no, no further statements "f2 <= b: f1 >= LB" (any LB at
-    least the ideal f1) lower the certified gap."""
+def test_no_caps_lower_the_gap_below_its_floor(front, before, caps):
+    """Any lower bound set from an ideal and capped statements, then any further
+    statements "f2 <= b: f1 >= LB" (LB finite, at least the ideal f1): the certified
+    gap never falls below `gap_floor_under_caps` of the set before them."""
     ideal = (10, 1)
     lower = LowerBoundSet(ideal)
-    for cap, lift in before:
-        lower.cut((None, cap), ideal[0] + lift)
-    if caps_may_lower_gap(front, lower.corners, ideal[0]):
-        return
-    gap = certified_gap(front, lower.corners)
-    for cap, lift in caps:
-        lower.cut((None, cap), ideal[0] + lift)
-        assert certified_gap(front, lower.corners) >= gap - 1e-12
+    for cap, weaken in before:
+        _cut(lower, front, cap, weaken, ideal[0])
+    floor = gap_floor_under_caps(front, lower.corners, ideal[0])
+    assert certified_gap(front, lower.corners) >= floor - 1e-12
+    for cap, weaken in caps:
+        _cut(lower, front, cap, weaken, ideal[0])
+        assert certified_gap(front, lower.corners) >= floor - 1e-12
