@@ -287,8 +287,8 @@ class _Search:
         lift it by the fixing levels (`lift_by_fixing`) unless a point attains it;
         then, for (summed, makespan) fronts, add the route relaxation's statements
         under makespan caps (`lift_by_makespan`); until ``deadline``. The levels get
-        `FIXING_SHARE` of the time where caps follow that may lower the certified gap
-        (`_caps_may_lower_gap`), all of it otherwise."""
+        `FIXING_SHARE` of the time, or all of it where caps follow that cannot lower
+        the certified gap (`_caps_may_lower_gap`)."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
@@ -302,7 +302,7 @@ class _Search:
             self.fly_routes(relaxations, {}, deadline)
         capped = self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",)
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
-            share = FIXING_SHARE if capped and self._caps_may_lower_gap() else 1.0
+            share = 1.0 if capped and not self._caps_may_lower_gap() else FIXING_SHARE
             stop = None if deadline is None else time.monotonic() + share * _left(deadline)
             self.lift_by_fixing(relaxations, stop)
         if capped:
@@ -470,8 +470,8 @@ cut short, taking the makespan caps' time, where they barred 5-22 % (t25_s1, t25
 
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that
-`_Search.lift_by_fixing` may spend when makespan caps follow that may lower the
-certified gap (they get the rest); otherwise it may spend all of it."""
+`_Search.lift_by_fixing` may spend (what follows gets the rest), unless makespan caps
+follow that cannot lower the certified gap: then it may spend all of it."""
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,
