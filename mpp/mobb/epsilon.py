@@ -47,7 +47,7 @@ from mpp.mobb.region import (
     LowerBoundSet,
     cap_to_lift,
     certified_gap,
-    gap_floor_under_caps,
+    first_excess,
     inside,
     split,
 )
@@ -287,8 +287,8 @@ class _Search:
         lift it by the fixing levels (`lift_by_fixing`) unless a point attains it;
         then, for (summed, makespan) fronts, add the route relaxation's statements
         under makespan caps (`lift_by_makespan`); until ``deadline``. The levels get
-        `FIXING_SHARE` of the time, or all of it where caps follow that cannot lower
-        the certified gap (`_caps_may_lower_gap`)."""
+        `FIXING_SHARE` of the time, or all of it where makespan caps follow but the
+        certified gap is at the ideal f1, which they cannot lower (`_gap_at_ideal`)."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
@@ -302,23 +302,25 @@ class _Search:
             self.fly_routes(relaxations, {}, deadline)
         capped = self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",)
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
-            share = 1.0 if capped and not self._caps_may_lower_gap() else FIXING_SHARE
+            share = 1.0 if capped and self._gap_at_ideal() else FIXING_SHARE
             stop = None if deadline is None else time.monotonic() + share * _left(deadline)
             self.lift_by_fixing(relaxations, stop)
         if capped:
             self.lift_by_makespan(relaxations, deadline)
 
-    def _caps_may_lower_gap(self) -> bool:
-        """Whether makespan caps may lower the certified gap of the points known: not
-        where it is already the least that caps can leave (`gap_floor_under_caps`)."""
-        known, corners = self.known(), self.lower_bound_set().corners
-        gap = certified_gap(known, corners)
-        floor = gap_floor_under_caps(known, corners, self.ideal[0])
-        lower = gap is None or gap > floor + 1e-9
-        log.info("fixing: certified gap %s, at least %.4g %% under any makespan caps: the "
-                 "levels get %s of the time left", "unbounded" if gap is None else
-                 f"{100 * gap:.4g} %", 100 * floor, "half" if lower else "all")
-        return lower
+    def _gap_at_ideal(self) -> bool:
+        """Whether the certified gap of the points known is the least f1's excess over
+        the ideal f1 (`first_excess`): only the levels, or a plan of less f1, lower it,
+        not the makespan caps."""
+        known = self.known()
+        gap = certified_gap(known, self.lower_bound_set().corners)
+        floor = first_excess(known, self.ideal[0])
+        at_ideal = gap is not None and gap <= floor + 1e-9
+        log.info("fixing: certified gap %s, %.4g %% at the ideal %s: the levels get %s the "
+                 "time left", "unbounded" if gap is None else f"{100 * gap:.4g} %",
+                 100 * floor, self.objectives[0],
+                 "all of" if at_ideal else f"{FIXING_SHARE:.0%} of")
+        return at_ideal
 
     def fly_routes(self, relaxations: Relaxations, bounds: dict[str, int],
                    deadline: float | None) -> tuple[float, ...] | None:
@@ -471,7 +473,8 @@ cut short, taking the makespan caps' time, where they barred 5-22 % (t25_s1, t25
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that
 `_Search.lift_by_fixing` may spend (what follows gets the rest), unless makespan caps
-follow that cannot lower the certified gap: then it may spend all of it."""
+follow but the certified gap is at the ideal f1, which they cannot lower: then it may
+spend all of it."""
 
 def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,

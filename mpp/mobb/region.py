@@ -91,19 +91,14 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
     return None if value == float("inf") else value
 
 
-def gap_floor_under_caps(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
-                         ideal_first: float) -> float:
-    """Two objectives: the least certified gap of ``front`` that statements "every plan
-    with f2 <= b has f1 >= LB" (LB finite, at least the ideal ``ideal_first``) can
-    leave. Each leaves a corner at the ideal f1 above b, and for each corner one at its
-    f2: every point stays at least its f1 excess over the first and its f2 excess over
-    the second."""
+def first_excess(front: Sequence[Sequence[float]], ideal_first: float) -> float:
+    """The least f1 of ``front`` over the ideal ``ideal_first``, relative: a floor of the
+    certified gap that no statement "every plan with f2 <= b has f1 >= LB" lowers (each
+    leaves a corner at the ideal f1 above b); only a higher ideal f1, or a point of less
+    f1, does."""
     if not front or ideal_first <= 0:
         return 0.0
-    ideal = min(p[0] for p in front) / ideal_first - 1
-    second = max((min(max(0.0, p[1] / c[1] - 1) for p in front) for c in corners if c[1] > 0),
-                 default=0.0)
-    return max(ideal, second)
+    return max(0.0, min(p[0] for p in front) / ideal_first - 1)
 
 
 def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],

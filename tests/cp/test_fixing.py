@@ -12,9 +12,9 @@ from bruteforce import TimingLP, brute_force, load, split_clusters
 from random_missions import brute, small_mission
 
 from mpp.cp.columns import Relaxations
-from mpp.cp.fixing import fix, through_bounds
+from mpp.cp.fixing import fix, levels, through_bounds
 from mpp.cp.floors import SUMMED
-from mpp.cp.solve import Solver, Status
+from mpp.cp.solve import Result, Solver, Status
 from mpp.evaluate import evaluate
 
 SEEDS = [f"fixing:{k}" for k in range(10)]
@@ -149,3 +149,19 @@ def test_optimize_proves_by_the_levels_what_cp_sat_left_open(seed):
         assert result.value == pytest.approx(found.optima[name], rel=1e-6, abs=1e-9), name
         assert result.bound <= result.value
         assert evaluate(instance, result.plan).feasible
+
+
+def test_a_level_cut_short_before_any_bound_still_reports_the_relaxations(monkeypatch):
+    """A level whose CP-SAT solve ends with neither plan nor bound (as at a deadline)
+    proves what the duals do, L, and is the last: its bound is L, not minus infinity."""
+    instance, _, found = _feasible_mission(SEEDS[0])
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    name = "distance_nm"
+    relaxations.bounds((name,))
+    duals = relaxations.columns.duals[name, None]
+    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+        Status.UNKNOWN, (name,), None, None, None, None, None, 0.0))
+    reached = list(levels(solver, relaxations.columns, duals, found.optima[name] * 2))
+    assert len(reached) == 1 and reached[0].bound == duals.bound
+    assert duals.bound <= found.optima[name]

@@ -11,7 +11,7 @@ from mpp.mobb.region import (
     LowerBoundSet,
     cap_to_lift,
     certified_gap,
-    gap_floor_under_caps,
+    first_excess,
     inside,
     point_bound,
     split,
@@ -109,42 +109,32 @@ def test_cap_to_lift_balances_the_two_corners_a_cap_leaves():
     assert cap_to_lift([], [(90, 4)], 1e-3) is None
 
 
-def test_gap_floor_under_caps_by_hand():
-    """Ideal (90, 4), front (100, 10), (120, 5): the gap is 1/3 ((120, 5) at the corner);
-    the least f1 is 1/9 over the ideal and the least f2 1/4 over the corner's, so caps
-    leave at least 1/4, and the cap below 10 with a bound of 108 reaches it. The front
-    (100, 3) alone: its 1/9 is the floor."""
+def test_first_excess_by_hand():
+    """Ideal f1 90, front (100, 10), (120, 5) against the corner (90, 4): the least f1 is
+    1/9 over the ideal, the gap 1/3 ((120, 5) at the corner), and the cap below 10 with a
+    bound of 108 lowers the gap to 1/4. The front (100, 3) alone: its gap is its 1/9,
+    and caps leave it there."""
     front = [(100, 10), (120, 5)]
+    assert first_excess(front, 90) == pytest.approx(1 / 9)
     assert certified_gap(front, [(90, 4)]) == pytest.approx(1 / 3)
-    assert gap_floor_under_caps(front, [(90, 4)], 90) == pytest.approx(0.25)
     lower = LowerBoundSet((90, 4))
     lower.cut((None, 9.99), 108)
     assert certified_gap(front, lower.corners) == pytest.approx(0.25)
-    assert gap_floor_under_caps([(100, 3)], [(90, 4)], 90) == pytest.approx(1 / 9)
+    assert certified_gap([(100, 3)], lower.corners) == pytest.approx(1 / 9)
+    assert first_excess([(80, 3)], 90) == 0.0
 
 
 front2 = st.lists(st.tuples(st.integers(10, 40), st.integers(1, 30)), min_size=1, max_size=6)
-cuts2 = st.lists(st.tuples(st.integers(1, 31), st.integers(0, 3)), max_size=4)
-
-
-def _cut(lower: LowerBoundSet, front, cap: int, weaken: int, ideal: int) -> None:
-    """The statement "f2 <= cap: f1 >= LB", LB the least f1 of the front under the cap
-    (100 without one) less ``weaken``, at least the ideal: as a relaxation gives."""
-    least = min((p[0] for p in front if p[1] <= cap), default=100)
-    lower.cut((None, cap), max(ideal, least - weaken))
+cuts2 = st.lists(st.tuples(st.integers(1, 31), st.one_of(st.integers(10, 60),
+                                                         st.just(float("inf")))), max_size=4)
 
 
 @given(front2, cuts2, cuts2)
-def test_no_caps_lower_the_gap_below_its_floor(front, before, caps):
-    """Any lower bound set from an ideal and capped statements, then any further
-    statements "f2 <= b: f1 >= LB" (LB finite, at least the ideal f1): the certified
-    gap never falls below `gap_floor_under_caps` of the set before them."""
-    ideal = (10, 1)
-    lower = LowerBoundSet(ideal)
-    for cap, weaken in before:
-        _cut(lower, front, cap, weaken, ideal[0])
-    floor = gap_floor_under_caps(front, lower.corners, ideal[0])
-    assert certified_gap(front, lower.corners) >= floor - 1e-12
-    for cap, weaken in caps:
-        _cut(lower, front, cap, weaken, ideal[0])
-        assert certified_gap(front, lower.corners) >= floor - 1e-12
+def test_no_makespan_caps_lower_the_gap_below_the_first_excess(front, before, caps):
+    """Any lower bound set from the ideal (10, 1) and capped statements "f2 <= b: f1 >=
+    LB" (LB any, infinite included), then any more of them: the certified gap is never
+    below the least f1's excess over the ideal f1."""
+    lower = LowerBoundSet((10, 1))
+    for cap, least in before + caps:
+        lower.cut((None, cap), least)
+        assert certified_gap(front, lower.corners) >= first_excess(front, 10) - 1e-12
