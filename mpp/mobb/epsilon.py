@@ -311,7 +311,7 @@ class _Search:
     def _gap_at_ideal(self) -> bool:
         """Whether the certified gap of the points known is the least f1's excess over
         the ideal f1 (`first_excess`): only the levels, or a plan of less f1, lower it,
-        not the makespan caps."""
+        not the makespan caps. The answer is logged as a progress line."""
         known = self.known()
         gap = certified_gap(known, self.lower_bound_set().corners)
         floor = first_excess(known, self.ideal[0])

@@ -117,8 +117,7 @@ def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[flo
     if not front or not corners:
         return None
     worst = max(corners, key=lambda c: min(_excess(p, c) for p in front))
-    least_f1, least_corner = min(p[0] for p in front), min(c[0] for c in corners)
-    shortfall = max(0.0, least_f1 / least_corner - 1) if least_corner > 0 else 0.0
+    shortfall = first_excess(front, min(c[0] for c in corners))
 
     def expected(cap: float) -> float:
         under = [p[0] for p in front if p[1] <= cap]
