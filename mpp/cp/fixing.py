@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -86,42 +86,69 @@ class Fixing:
 
 
 def through_bounds(columns: ColumnGeneration, duals: Duals, deadline: float = math.inf,
-                   effort: float = FIX_EFFORT) -> dict[tuple[int, int], float]:
+                   effort: float = FIX_EFFORT,
+                   give_up: Callable[[Mapping[tuple[int, int], float]], bool] | None = None
+                   ) -> dict[tuple[int, int], float]:
     """(task, UAV) -> a lower bound on the reduced cost under ``duals`` of the UAV's
     routes through the task (`_Pricing.least_visiting`; one solve for interchangeable
-    UAVs), for the pairs reached by ``deadline`` (`time.monotonic`). They do not depend
-    on the level a `Fixing` is for."""
-    twins = {u: members for members in interchangeable(columns.relaxation.mission.instance)
-             for u in members}
+    UAVs), for the pairs reached by ``deadline`` (`time.monotonic`), or before
+    ``give_up`` says yes to the bounds found so far. They do not depend on the level a
+    `Fixing` is for."""
+    twins = _twins(columns.relaxation.mission)
     groups = [twins.get(u, (u,)) for u in columns.flyers if twins.get(u, (u,))[0] == u]
     jobs = [(group, k) for group in groups if group[0] in duals.least
             for k in range(len(columns.pricing(group[0]).tasks))]  # built before the threads
 
-    def bound(job: tuple[tuple[int, ...], int]) -> dict[tuple[int, int], float]:
+    found: dict[tuple[int, int], float] = {}
+
+    def bound(job: tuple[tuple[int, ...], int]) -> None:
         group, k = job
-        if time.monotonic() >= deadline:
-            return {}
+        if time.monotonic() >= deadline or (give_up is not None and give_up(dict(found))):
+            return
         pricing = columns.pricing(group[0])
         least = pricing.least_visiting(duals.name, duals.tasks, k, effort, duals.back_by)
-        return {(pricing.tasks[k], u): least for u in group}
+        found.update({(pricing.tasks[k], u): least for u in group})
 
     with ThreadPoolExecutor(PRICING_THREADS) as pool:
-        return {pair: least for found in pool.map(bound, jobs) for pair, least in found.items()}
+        list(pool.map(bound, jobs))
+    return found
 
 
 def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], float],
         most: float) -> Fixing:
     """The `Fixing` of the plans with ``duals.name`` at most ``most``, from the pairs'
     ``through`` bounds (`through_bounds`; a pair without one stays open)."""
+    m, twins = _floors(mission, duals)
     delta = most - duals.bound
-    m = {u: min(0.0, duals.least[u] + duals.charge[u]) for u in duals.least}
-    twins = {u: members for members in interchangeable(mission.instance) for u in members}
-    threshold = {u: max(m[w] + delta - duals.charge[w] for w in twins.get(u, (u,)))
-                 for u in m}
-    barred = frozenset(pair for pair, least in through.items()
-                       if least > threshold[pair[1]] + 1e-6 * (1 + abs(least)))
     flying = frozenset(u for u in m if -m[u] > delta and u not in twins)
-    return Fixing(duals, most, barred, flying)
+    return Fixing(duals, most, barred(through, thresholds(mission, duals, most)), flying)
+
+
+def _floors(mission: MissionModel, duals: Duals
+            ) -> tuple[dict[int, float], dict[int, tuple[int, ...]]]:
+    """m_u = min(0, least_u + charge_u) of each priced UAV, and the interchangeable
+    UAVs' groups by member."""
+    return {u: min(0.0, duals.least[u] + duals.charge[u]) for u in duals.least}, _twins(mission)
+
+
+def _twins(mission: MissionModel) -> dict[int, tuple[int, ...]]:
+    """Each interchangeable UAV's group (`mpp.cp.symmetry`), by member."""
+    return {u: members for members in interchangeable(mission.instance) for u in members}
+
+
+def thresholds(mission: MissionModel, duals: Duals, most: float) -> dict[int, float]:
+    """UAV -> the largest reduced cost of its route in a plan with ``duals.name`` at
+    most ``most`` (the widest among interchangeable UAVs: theirs are one)."""
+    m, twins = _floors(mission, duals)
+    delta = most - duals.bound
+    return {u: max(m[w] + delta - duals.charge[w] for w in twins.get(u, (u,))) for u in m}
+
+
+def barred(through: Mapping[tuple[int, int], float], threshold: Mapping[int, float]
+           ) -> frozenset[tuple[int, int]]:
+    """The pairs of ``through`` whose routes all exceed their UAV's ``threshold``."""
+    return frozenset(pair for pair, least in through.items()
+                     if least > threshold[pair[1]] + 1e-6 * (1 + abs(least)))
 
 
 class Level(NamedTuple):
@@ -152,12 +179,22 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
         return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
 
     began = time.monotonic()
-    through = through_bounds(columns, duals, time.monotonic() + FIX_SHARE * left())
+    pairs = len(solver.mission.x)
+    first = thresholds(solver.mission, duals,
+                       min(best, duals.bound + FIXING_STEP * abs(duals.bound)))
+
+    def hopeless(found: Mapping[tuple[int, int], float]) -> bool:
+        """Whether so many pairs are open at the first level that it cannot bar
+        ``min_barred`` of them: it will not be solved, the other bounds are not needed."""
+        return len(found) - len(barred(found, first)) > (1 - min_barred) * pairs
+
+    through = through_bounds(columns, duals, time.monotonic() + FIX_SHARE * left(),
+                             give_up=hopeless if min_barred > 0 else None)
     step = FIXING_STEP
     while left() > 0:
         most = min(best, duals.bound + step * abs(duals.bound))
         fixing = fix(solver.mission, duals, through, most)
-        if step == FIXING_STEP and len(fixing.barred) < min_barred * len(solver.mission.x):
+        if step == FIXING_STEP and len(fixing.barred) < min_barred * pairs:
             return
         result = solver.solve((duals.name,), fixing=fixing, hint=hint if most >= best else None,
                               complete_hint=most >= best, workers=workers,

@@ -89,6 +89,8 @@ class _Search:
     on_point: Callable[[Result], None] | None = None
     max_subsolves: int | None = None
     hints: Sequence[Plan] = ()
+    first_deadline: float | None = None
+    """When the first sub-solve stops at the latest (`FIRST_SOLVE_SHARE`)."""
     solver: Solver = field(init=False)
     found: dict[tuple[int, ...], Result] = field(default_factory=dict)
     solved: list[_Solved] = field(default_factory=list)
@@ -133,8 +135,11 @@ class _Search:
         """One lexicographic sub-solve of ``order`` (then the first again) under CP
         ``bounds``, hinted with the best known plan that meets them."""
         time_limit = None
-        if self.deadline is not None:
-            time_limit = max(0.01, self.deadline - time.monotonic())
+        deadline = self.deadline
+        if self.subsolves == 0 and self.first_deadline is not None:
+            deadline = min(self.first_deadline, math.inf if deadline is None else deadline)
+        if deadline is not None:
+            time_limit = max(0.01, deadline - time.monotonic())
         hint, meets = self._hint(order[0], bounds)
         stages = order + order[:1]
         result = self.solver.solve(stages, bounds, time_limit=time_limit,
@@ -453,6 +458,12 @@ certified gap at most this much."""
 PLAN_SECONDS = 10.0
 """The most time `_Search.fly_routes` spends on one plan from the route relaxation."""
 
+FIRST_SOLVE_SHARE = 0.2
+"""Share of a bounded run's time for its first sub-solve (f1 alone, unbounded), at most:
+where CP-SAT cannot prove f1's optimum in it, the certificate's relaxation and fixing
+levels (`_Search.relax`) prove more with the time than CP-SAT does (`docs/benchmarks.md`,
+"The first solve's share")."""
+
 EXTREME_SHARE = 0.1
 """Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""
 
@@ -508,7 +519,7 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     # the enumeration's deadline keeps the relaxation's share of the time
     solves_until = None if deadline is None else deadline - RELAXATION_SHARE * time_limit
     search = _Search(instance, objectives, solves_until, workers, on_point, max_subsolves,
-                     hints)
+                     hints, None if deadline is None else began + FIRST_SOLVE_SHARE * time_limit)
     interrupted = False
     try:
         if executor is not None and len(objectives) == 2 and parts > 1:
@@ -520,7 +531,10 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
             if max_subsolves is not None:
                 search.max_subsolves = max(0, max_subsolves - reserve)
             search.run()
-            search.deadline, search.max_subsolves = solves_until, max_subsolves
+            search.max_subsolves = max_subsolves
+            if solves_until is not None:  # a sweep cut early leaves the rest to `relax`
+                search.deadline = min(solves_until, time.monotonic()
+                                      + reserve * EXTREME_SHARE * time_limit)
             if not search.proven:
                 log.info("sweep cut short after %d sub-solve%s (%.1f s), %d points",
                          search.subsolves, "s" * (search.subsolves != 1),

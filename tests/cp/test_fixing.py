@@ -165,3 +165,32 @@ def test_a_level_cut_short_before_any_bound_still_reports_the_relaxations(monkey
     reached = list(levels(solver, relaxations.columns, duals, found.optima[name] * 2))
     assert len(reached) == 1 and reached[0].bound == duals.bound
     assert duals.bound <= found.optima[name]
+
+
+@pytest.mark.parametrize("seed", SEEDS[:4])
+def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(seed):
+    """`levels` stops bounding pairs once the first level cannot bar ``min_barred`` of
+    them. It solves a first level exactly where the pairs' bounds, all of them, bar at
+    least that share there, at every share; and a bound it gives up on is one the
+    pairs' bounds need not give (`through_bounds` stops starting solves, and every
+    bound it gave is the full run's)."""
+    from mpp.cp.fixing import FIXING_STEP, barred, thresholds
+
+    instance, _, found = _feasible_mission(seed)
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    name = "distance_nm"
+    relaxations.bounds((name,))
+    duals = relaxations.columns.duals[name, None]
+    best = found.optima[name] * 2
+    through = through_bounds(relaxations.columns, duals)
+    first = barred(through, thresholds(solver.mission, duals,
+                                       duals.bound + FIXING_STEP * abs(duals.bound)))
+    share = len(first) / len(solver.mission.x)
+    for min_barred in (share / 2, share, min(1.0, share + 0.01), 1.0):
+        solved = list(levels(solver, relaxations.columns, duals, best,
+                             min_barred=min_barred))
+        assert bool(solved) == (len(first) >= min_barred * len(solver.mission.x)), min_barred
+    some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
+    assert 0 < len(some) < len(through)
+    assert all(some[pair] == through[pair] for pair in some)

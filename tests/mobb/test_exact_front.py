@@ -290,3 +290,33 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
     assert optimum - 2 * resolution <= search.ideal[0] <= optimum * (1 + 1e-9)
     assert min(r.objectives["distance_nm"] for r in search.found.values()) == pytest.approx(
         optimum, rel=1e-6)
+
+
+def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monkeypatch):
+    """With a time limit, the first sub-solve may take `FIRST_SOLVE_SHARE` of it, and an
+    extreme after a sweep cut that early only `EXTREME_SHARE`: the rest goes to the
+    relaxations (`_Search.relax`), which get the run's whole deadline. The first solve is
+    made to come back unproven, as at 25 tasks."""
+    import time
+
+    from mpp.cp.solve import Result, Solver, Status
+
+    limits, relaxed = [], []
+    solve = Solver.solve
+
+    def recorded(solver, objective, bounds=None, **kwargs):
+        limits.append(kwargs["time_limit"])
+        if len(limits) == 1:
+            return Result(Status.UNKNOWN, tuple(objective), None, None, None, None, None,
+                          kwargs["time_limit"])
+        return solve(solver, objective, bounds, **kwargs)
+
+    monkeypatch.setattr(Solver, "solve", recorded)
+    monkeypatch.setattr(epsilon._Search, "relax",
+                        lambda search, deadline: relaxed.append(deadline - time.monotonic()))
+    time_limit = 100.0
+    cut = exact_front(load(CASES[0][0]), CASES[0][1], time_limit=time_limit)
+    assert not cut.exact and len(limits) == 2  # the first solve, then the makespan extreme
+    assert limits[0] <= epsilon.FIRST_SOLVE_SHARE * time_limit
+    assert limits[1] <= epsilon.EXTREME_SHARE * time_limit
+    assert relaxed[0] > (1 - epsilon.FIRST_SOLVE_SHARE - epsilon.EXTREME_SHARE) * time_limit - 5
