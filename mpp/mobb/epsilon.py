@@ -497,6 +497,7 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     On a time limit, Ctrl-C or after ``max_subsolves`` CP-SAT sub-solves (a budget that,
     unlike the clock, stops at the same point on every machine; with an executor, each
     range of f2 has its own) the points found so far come back with ``exact=False``.
+    The first sub-solve may take `FIRST_SOLVE_SHARE` of the time limit.
     A sweep cut short is followed by one solve per objective i >= 2 alone, for the far
     ends of the front and the ideal point (`EXTREME_SHARE` of the time and one
     sub-solve of the budget are kept for each), then by the routing and route
