@@ -171,7 +171,10 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
     duals' bound L and doubles its distance to L while CP-SAT proves it has no plan, up
     to ``best``, the value of a known plan (``hint``, hinted at that level): a proof
     there makes it the optimum. A level with a plan, proven or cut short by
-    ``deadline`` (`time.monotonic`), is the last. The fewer plans a level keeps, the
+    ``deadline`` (`time.monotonic`), is the last, and so is one proven empty in more
+    than the time left: the next bars fewer pairs and takes longer (t25_s2's levels
+    from the second on took 3, 28 and 108 s; one cut short proves little, and its time
+    is the makespan caps'). The fewer plans a level keeps, the
     more pairs it bars, so the low levels are proven fast where L is close to the
     optimum. Nothing is solved if the first level bars fewer than ``min_barred`` of
     the (task, UAV) pairs: there CP-SAT rarely proves a level (`docs/benchmarks.md`)."""
@@ -208,6 +211,6 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
                                          else result.bound))
         yield Level(most, bound, result, len(fixing.barred), time.monotonic() - began)
         began = time.monotonic()
-        if result.status != Status.INFEASIBLE or most >= best:
+        if result.status != Status.INFEASIBLE or most >= best or left() < result.seconds:
             return
         step *= 2

@@ -194,3 +194,28 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(se
     some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
     assert 0 < len(some) < len(through)
     assert all(some[pair] == through[pair] for pair in some)
+
+
+@pytest.mark.parametrize("seconds, solved", [(0.0, None), (3600.0, 1)])
+def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved, monkeypatch):
+    """Each level proven empty (here by a stub, in ``seconds``) is followed by the next,
+    up to the best plan, unless it took longer than the time left: the next would take
+    longer still, so the ladder stops there."""
+    import time
+
+    instance, _, found = _feasible_mission(SEEDS[0])
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    name = "distance_nm"
+    relaxations.bounds((name,))
+    duals = relaxations.columns.duals[name, None]
+    best = duals.bound * 1.1
+    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+        Status.INFEASIBLE, (name,), None, None, None, None, None, seconds))
+    reached = list(levels(solver, relaxations.columns, duals, best,
+                          deadline=time.monotonic() + 600.0))
+    assert all(level.result.status == Status.INFEASIBLE for level in reached)
+    if solved is None:  # 0.25 %, 0.5 %, ... doubling up to the best plan's 10 %
+        assert len(reached) > 1 and reached[-1].most == best
+    else:
+        assert len(reached) == solved
