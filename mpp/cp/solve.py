@@ -457,7 +457,7 @@ def _prove_by_fixing(solver: Solver, result: Result, hint: Plan, seconds: float,
     within ``seconds``, by CP-SAT over the plans at most rising levels above the route
     relaxation's bound, fixed and cut by its duals (`mpp.cp.fixing.levels`), up to its
     plan's value (or the ``hint``'s, if it has none and the hint is feasible); its
-    bound is the best either proves."""
+    bound is the best that CP-SAT, the relaxations or a level proves."""
     from mpp.cp.columns import Relaxations
     from mpp.cp.fixing import levels
 
@@ -469,13 +469,13 @@ def _prove_by_fixing(solver: Solver, result: Result, hint: Plan, seconds: float,
     if not verdict.feasible:
         return result
     relaxations = Relaxations(solver.mission, [plan])
-    relaxations.bounds((name,), RELAXATION_SHARE * seconds)
+    relaxed = relaxations.bounds((name,), RELAXATION_SHARE * seconds).get(name, -math.inf)
+    # the relaxations' bound holds for every plan, whether or not a level is reached
+    best, bound = result, max(relaxed, -math.inf if result.bound is None else result.bound)
     duals = relaxations.columns.duals.get((name, None))
-    if duals is None:
-        return result
-    best, bound = result, result.bound if result.bound is not None else -math.inf
-    for level in levels(solver, relaxations.columns, duals, verdict.objectives[name], plan,
-                        deadline, workers):
+    for level in () if duals is None else levels(
+            solver, relaxations.columns, duals, verdict.objectives[name], plan, deadline,
+            workers):
         bound = max(bound, level.bound)
         found = level.result
         if found.status == Status.OPTIMAL:

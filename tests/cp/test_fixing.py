@@ -219,3 +219,23 @@ def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved,
         assert len(reached) > 1 and reached[-1].most == best
     else:
         assert len(reached) == solved
+
+
+def test_optimize_keeps_the_relaxations_bound_when_no_level_is_reached(monkeypatch):
+    """`_prove_by_fixing` whose levels yield nothing (the time ran out in the pairs'
+    bounds) still reports the route relaxation's bound, which holds for every plan:
+    CP-SAT's, here none, is not all it proved."""
+    import mpp.cp.fixing
+    from mpp.cp.columns import relaxation_bounds
+    from mpp.cp.solve import _prove_by_fixing
+
+    instance, _, found = _feasible_mission(SEEDS[1])
+    solver = Solver(instance)
+    hint = found.plans["makespan_h"]
+    name = "distance_nm"
+    relaxed = relaxation_bounds(solver.mission, [name], plans=[hint])[name]
+    monkeypatch.setattr(mpp.cp.fixing, "levels", lambda *args, **kwargs: iter(()))
+    unknown = Result(Status.UNKNOWN, (name,), None, None, None, None, None, 0.0)
+    result = _prove_by_fixing(solver, unknown, hint, 60.0, None)
+    assert result.bound == pytest.approx(relaxed, rel=1e-6)
+    assert 0 < result.bound <= found.optima[name] * (1 + 1e-9)
