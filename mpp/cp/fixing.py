@@ -181,10 +181,12 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
     def left() -> float:
         return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
 
+    def level(step: float) -> float:
+        return min(best, duals.bound + step * abs(duals.bound))
+
     began = time.monotonic()
     pairs = len(solver.mission.x)
-    first = thresholds(solver.mission, duals,
-                       min(best, duals.bound + FIXING_STEP * abs(duals.bound)))
+    first = thresholds(solver.mission, duals, level(FIXING_STEP))
 
     def hopeless(found: Mapping[tuple[int, int], float]) -> bool:
         """Whether so many pairs are open at the first level that it cannot bar
@@ -195,7 +197,7 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
                              give_up=hopeless if min_barred > 0 else None)
     step = FIXING_STEP
     while left() > 0:
-        most = min(best, duals.bound + step * abs(duals.bound))
+        most = level(step)
         fixing = fix(solver.mission, duals, through, most)
         if step == FIXING_STEP and len(fixing.barred) < min_barred * pairs:
             return

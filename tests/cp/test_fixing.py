@@ -32,6 +32,16 @@ def _feasible_mission(seed: str):
             return instance, decision_sets, found
 
 
+def _distance_duals(seed: str):
+    """A feasible random mission's brute force, its solver, its route relaxation on
+    distance and that relaxation's duals."""
+    instance, _, found = _feasible_mission(seed)
+    solver = Solver(instance)
+    relaxations = Relaxations(solver.mission)
+    relaxations.bounds(("distance_nm",))
+    return found, solver, relaxations, relaxations.columns.duals["distance_nm", None]
+
+
 def _plans(instance, decision_sets, name):
     """For each decision set, its plan timed by LP for the least ``name``, if feasible."""
     for decision in decision_sets:
@@ -154,12 +164,8 @@ def test_optimize_proves_by_the_levels_what_cp_sat_left_open(seed):
 def test_a_level_cut_short_before_any_bound_still_reports_the_relaxations(monkeypatch):
     """A level whose CP-SAT solve ends with neither plan nor bound (as at a deadline)
     proves what the duals do, L, and is the last: its bound is L, not minus infinity."""
-    instance, _, found = _feasible_mission(SEEDS[0])
-    solver = Solver(instance)
-    relaxations = Relaxations(solver.mission)
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
     name = "distance_nm"
-    relaxations.bounds((name,))
-    duals = relaxations.columns.duals[name, None]
     monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
         Status.UNKNOWN, (name,), None, None, None, None, None, 0.0))
     reached = list(levels(solver, relaxations.columns, duals, found.optima[name] * 2))
@@ -176,12 +182,8 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(se
     bound it gave is the full run's)."""
     from mpp.cp.fixing import FIXING_STEP, barred, thresholds
 
-    instance, _, found = _feasible_mission(seed)
-    solver = Solver(instance)
-    relaxations = Relaxations(solver.mission)
+    found, solver, relaxations, duals = _distance_duals(seed)
     name = "distance_nm"
-    relaxations.bounds((name,))
-    duals = relaxations.columns.duals[name, None]
     best = found.optima[name] * 2
     through = through_bounds(relaxations.columns, duals)
     first = barred(through, thresholds(solver.mission, duals,
@@ -203,12 +205,8 @@ def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved,
     longer still, so the ladder stops there."""
     import time
 
-    instance, _, found = _feasible_mission(SEEDS[0])
-    solver = Solver(instance)
-    relaxations = Relaxations(solver.mission)
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
     name = "distance_nm"
-    relaxations.bounds((name,))
-    duals = relaxations.columns.duals[name, None]
     best = duals.bound * 1.1
     monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
         Status.INFEASIBLE, (name,), None, None, None, None, None, seconds))

@@ -317,6 +317,12 @@ def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monke
     time_limit = 100.0
     cut = exact_front(load(CASES[0][0]), CASES[0][1], time_limit=time_limit)
     assert not cut.exact and len(limits) == 2  # the first solve, then the makespan extreme
+    instance = load(CASES[0][0])
+    assert cut.points  # the extreme's plan, which must pass the evaluator
+    for point, plan in zip(cut.points, cut.plans, strict=True):
+        verdict = evaluate(instance, plan)
+        assert verdict.feasible
+        assert point == tuple(verdict.objectives[n] for n in CASES[0][1])
     assert limits[0] <= epsilon.FIRST_SOLVE_SHARE * time_limit
     assert limits[1] <= epsilon.EXTREME_SHARE * time_limit
     assert relaxed[0] > (1 - epsilon.FIRST_SOLVE_SHARE - epsilon.EXTREME_SHARE) * time_limit - 5
