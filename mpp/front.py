@@ -20,6 +20,20 @@ def dominates(a: Sequence[float], b: Sequence[float]) -> bool:
         x < y - t for x, y, t in zip(a, b, tol, strict=True))
 
 
+def excess(p: Sequence[float], c: Sequence[float]) -> float:
+    """The least e with p_i <= c_i + e |c_i| for every i: how far point ``p`` is above a
+    reference ``c`` (a lower bound set's corner), relative; infinite where p exceeds a
+    coordinate c_i <= 0."""
+    worst = 0.0
+    for a, b in zip(p, c, strict=True):
+        if a <= b:
+            continue
+        if b <= 0:
+            return float("inf")
+        worst = max(worst, (a - b) / b)
+    return worst
+
+
 def nondominated(points: Sequence[Sequence[float]]) -> list[int]:
     """Indices of the non-dominated points, one per distinct vector, sorted by vector."""
     order = sorted(range(len(points)), key=lambda i: tuple(points[i]))

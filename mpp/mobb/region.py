@@ -21,6 +21,8 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
+from mpp.front import excess
+
 INF = 2**62
 """An unbounded coordinate of a local upper bound."""
 
@@ -86,7 +88,7 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
     e such that every plan z has a point p of ``front`` with p_i <= z_i + e |z_i| for
     every objective i (the multiplicative epsilon-indicator, taken at the corners).
     None when unbounded: a corner has a zero coordinate the front does not reach."""
-    value = max((min((_excess(p, c) for p in front), default=float("inf"))
+    value = max((min((excess(p, c) for p in front), default=float("inf"))
                  for c in corners), default=0.0)
     return None if value == float("inf") else value
 
@@ -116,13 +118,13 @@ def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[flo
     and (its f1, b), and the cap whose worse part is nearest the front is chosen."""
     if not front or not corners:
         return None
-    worst = max(corners, key=lambda c: min(_excess(p, c) for p in front))
+    worst = max(corners, key=lambda c: min(excess(p, c) for p in front))
     shortfall = first_excess(front, min(c[0] for c in corners))
 
     def expected(cap: float) -> float:
         under = [p[0] for p in front if p[1] <= cap]
         lifted = max(worst[0], min(under, default=worst[0]) / (1 + shortfall))
-        return max(min(_excess(p, c) for p in front)
+        return max(min(excess(p, c) for p in front)
                    for c in ((lifted, worst[1]), (worst[0], cap)))
 
     caps = sorted({p[1] * (1 - step) for p in front if worst[1] < p[1] * (1 - step) < below}
@@ -135,18 +137,6 @@ def point_bound(point: Sequence[float], corners: Sequence[Sequence[float]]) -> f
     others (the proven lower bound behind that point)."""
     return min([point[0], *(c[0] for c in corners
                             if all(x <= y for x, y in zip(c[1:], point[1:], strict=True)))])
-
-
-def _excess(p: Sequence[float], c: Sequence[float]) -> float:
-    """The least e with p_i <= c_i + e |c_i| for every i."""
-    worst = 0.0
-    for a, b in zip(p, c, strict=True):
-        if a <= b:
-            continue
-        if b <= 0:
-            return float("inf")
-        worst = max(worst, (a - b) / b)
-    return worst
 
 
 def _minimal(corners: list[tuple[float, ...]]) -> list[tuple[float, ...]]:
