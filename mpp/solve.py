@@ -2,7 +2,8 @@
 
 `solve` picks by size: the exact front where it can be proven, otherwise the hybrid
 heuristic (regret insertion and large-neighbourhood search), seeded with the exact
-points found, for the rest of the budget.
+points found, for the rest of the budget (after an exact attempt, half of it goes to
+CP-SAT neighbourhoods aimed at the attempt's certificate).
 `write_solution` (in `mpp.solution`, re-exported here) writes its output folder.
 """
 
@@ -12,11 +13,15 @@ import time
 from collections.abc import Callable, Sequence
 from contextlib import ExitStack
 from dataclasses import replace
+from typing import TYPE_CHECKING
 
 from mpp.distributed import Pool
 from mpp.errors import MppError, NoPlanError
 from mpp.front import Front
 from mpp.model import FrozenMap, Instance
+
+if TYPE_CHECKING:
+    from mpp.cp.solve import Solver
 from mpp.solution import write_solution
 
 __all__ = ["EXACT_MAX_TASKS", "EXACT_SHARE", "METHODS", "solve", "write_solution"]
@@ -32,6 +37,9 @@ WARM_STEPS_PER_TASK = 20
 its plans hint every sub-solve (under most bounds one of them is a feasible start)."""
 WARM_SHARE = 0.1
 """At most this share of the budget goes to the warm start."""
+NEIGHBOURHOOD_SHARE = 0.5
+"""Share of an unproven exact front's completion for CP-SAT neighbourhoods aimed at its
+lower bound set (`mpp.cp.neighbourhoods.close_gap`), after the hybrid's search."""
 
 
 def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makespan_h"), *,
@@ -44,8 +52,10 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
 
     ``exact``: the epsilon-constraint front (`mpp.mobb`), warm-started by the hybrid's
     search; if it is not proven within `EXACT_SHARE` of the budget, the hybrid goes on
-    from its points and the fronts merge (``exact: false``, each point's provenance
-    and the certified gap in ``stats``).
+    from its points, then CP-SAT neighbourhoods aimed at the corners of the lower bound
+    set that set the certified gap (`NEIGHBOURHOOD_SHARE` of the rest), and the fronts
+    merge (``exact: false``, each point's provenance and the certified gap in
+    ``stats``).
     ``hybrid``: regret insertion and large-neighbourhood search (`mpp.heuristic`).
     ``ga``: the MOGA-CSP seeded with the regret-insertion plans.
     ``auto``: ``exact`` up to `EXACT_MAX_TASKS` tasks (half the budget to the proof),
@@ -61,6 +71,7 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
     Raises `NoPlanError` when no feasible plan was found, `InfeasibleError` when the
     mission is proven to have none.
     """
+    from mpp.cp.solve import Solver
     from mpp.ga import GAParams, nsga2
     from mpp.heuristic import construct, lns_front
     from mpp.heuristic.parallel import split_lns_front
@@ -74,17 +85,20 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
     started = time.monotonic()
     with ExitStack() as stack:
         pool = stack.enter_context(Pool(scheduler, searches)) if scheduler or searches else None
-        exact, warm = None, ()
+        exact, warm, solver = None, (), None
         if method == "exact" or (method == "auto" and len(instance.tasks) <= EXACT_MAX_TASKS):
             warm = _warm_start(instance, objectives, time_limit, seed)
             share = EXACT_SHARE[method]
+            solver = Solver(instance)
             exact = exact_front(instance, objectives,
                                 time_limit=max(0.01, share * time_limit - _since(started)),
                                 max_subsolves=max_subsolves, on_point=on_point, hints=warm,
-                                executor=pool.executor if pool else None)
+                                executor=pool.executor if pool else None, solver=solver)
             if exact.exact:
                 return _found(exact, time_limit)
         rest = max(0.0, time_limit - _since(started))
+        if solver is not None:
+            rest *= 1 - NEIGHBOURHOOD_SHARE
         seeds = (*exact.plans, *warm) if exact is not None else ()
         if method == "ga":
             seeds = (*seeds, *(p for p in (construct(instance, o) for o in objectives)
@@ -99,7 +113,10 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
                                     searches=searches or pool.workers, seed=seed,
                                     time_limit=rest, initial=seeds)
     if exact is not None:
-        front = merge(exact, front)
+        merged = merge(exact, front)
+        if solver is not None:
+            merged = merge(exact, front, _aim(solver, merged, started + time_limit, seed))
+        front = merged
     return _found(replace(front, seconds=_since(started)), time_limit)
 
 
@@ -118,16 +135,31 @@ def _warm_start(instance: Instance, objectives: tuple[str, ...], time_limit: flo
     return front.plans
 
 
-def merge(exact: Front, heuristic: Front) -> Front:
-    """An unproven exact front completed by a heuristic one: the non-dominated points of
-    both, each with its provenance (``exact`` or the heuristic's method), and the
-    certified gap of the result against the exact run's lower bound set."""
+def _aim(solver: Solver, front: Front, deadline: float, seed: int) -> Front:
+    """The plans of CP-SAT neighbourhoods aimed at ``front``'s lower bound set from its
+    points until ``deadline`` (`time.monotonic`), as a front of their own."""
+    from mpp.cp.neighbourhoods import close_gap
+
+    found = close_gap(solver, front.objectives,
+                      list(zip(front.points, front.plans, strict=True)),
+                      front.stats["lower_bounds"], deadline, seed)
+    return Front.from_plans(front.instance, front.objectives, "neighbourhood", False,
+                            [(r.objectives, r.plan) for r in found])
+
+
+def merge(exact: Front, heuristic: Front, *more: Front) -> Front:
+    """An unproven exact front completed by heuristic ones: the non-dominated points of
+    all, each with its provenance (``exact``, or the method of the first front that has
+    it), and the certified gap of the result against the exact run's lower bound set.
+    The method and other stats are ``heuristic``'s."""
     from mpp.mobb.region import certified_gap
 
-    found = {p: "exact" for p in exact.points}
-    evaluated = [(dict(zip(exact.objectives, p, strict=True)), plan)
-                 for p, plan in zip(exact.points + heuristic.points,
-                                    exact.plans + heuristic.plans, strict=True)]
+    found: dict[tuple[float, ...], str] = {}
+    evaluated = []
+    for part in (exact, heuristic, *more):
+        for p, plan in zip(part.points, part.plans, strict=True):
+            found.setdefault(p, part.method)
+            evaluated.append((dict(zip(exact.objectives, p, strict=True)), plan))
     merged = Front.from_plans(exact.instance, exact.objectives, f"exact+{heuristic.method}",
                               False, evaluated)
     lower = exact.stats["lower_bounds"]

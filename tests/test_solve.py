@@ -72,6 +72,34 @@ def test_auto_falls_back_to_the_heuristic_when_the_exact_front_is_not_proven():
                for point in front.points)
 
 
+def test_the_completion_aims_cp_sat_neighbourhoods_at_the_lower_bound_set(monkeypatch):
+    """After the hybrid, an unproven exact front's completion hands its merged points and
+    its lower bound set to `close_gap`; each plan that finds and nothing else had is in
+    the front with provenance ``neighbourhood``, or dominated by a point of it."""
+    import mpp.cp.neighbourhoods
+
+    calls = []
+
+    def spy(solver, objectives, front, corners, deadline, seed=0, workers=None):
+        found = close_gap(solver, objectives, front, corners, deadline, seed, workers)
+        calls.append((list(corners), {p for p, _ in front}, found))
+        return found
+
+    close_gap = mpp.cp.neighbourhoods.close_gap
+    monkeypatch.setattr(mpp.cp.neighbourhoods, "close_gap", spy)
+    instance = load_instance(ROOT / "instances/1.json")
+    front = solve(instance, method="exact", time_limit=10.0, seed=1, max_subsolves=1)
+    ((corners, before, found),) = calls
+    assert corners == front.stats["lower_bounds"]
+    provenance = dict(zip(front.points, front.provenance(), strict=True))
+    for result in found:
+        point = tuple(result.objectives[n] for n in front.objectives)
+        if point in before:
+            continue
+        assert provenance.get(point) == "neighbourhood" or any(
+            mpp.front.dominates(p, point) for p in front.points)
+
+
 def test_a_mission_without_a_plan_is_no_success(tmp_path, capsys):
     """Cyclic ``before`` relations load, but no plan exists: the heuristic finds none
     and says so (`NoPlanError`; on the CLI one line, exit 1, no output folder), never

@@ -201,7 +201,8 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
         fixing = fix(solver.mission, duals, through, most)
         if step == FIXING_STEP and len(fixing.barred) < min_barred * pairs:
             return
-        result = solver.solve((duals.name,), fixing=fixing, hint=hint if most >= best else None,
+        result = solver.solve((duals.name,), restriction=fixing,
+                              hint=hint if most >= best else None,
                               complete_hint=most >= best, workers=workers,
                               time_limit=None if deadline is None else max(0.01, left()))
         # a plan above the level is above its bound too: the bound holds for every plan,

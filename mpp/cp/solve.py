@@ -9,7 +9,7 @@ import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from enum import Enum
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from ortools.sat.python import cp_model
 
@@ -21,8 +21,12 @@ from mpp.evaluate import Evaluation, evaluate
 from mpp.model import OBJECTIVES, Assignment, FrozenMap, Instance, Plan, TaskPlan, UavPlan
 from mpp.schedule import best_times, retime
 
-if TYPE_CHECKING:
-    from mpp.cp.fixing import Fixing
+
+class Restriction(Protocol):
+    """Constraints one solve adds to its clone of the model: the plans it keeps
+    (`mpp.cp.fixing.Fixing`, `mpp.cp.neighbourhoods.Neighbourhood`)."""
+
+    def apply(self, mission: MissionModel, model: cp_model.CpModel) -> None: ...
 
 
 class Status(Enum):
@@ -142,13 +146,17 @@ class Solver:
     def __init__(self, instance: Instance, mission: MissionModel | None = None) -> None:
         self.instance = instance
         self.mission = mission or MissionModel(instance)
+        self.overrun = 0.0
+        """The most seconds a `solve` has run past its time limit: cloning the model,
+        its restriction and CP-SAT's presolve are not cut by the limit."""
 
     def solve(self, objective: Sequence[str], bounds: Mapping[str, int] | None = None, *,
               time_limit: float | None = None, workers: int | None = None,
               hint: Plan | None = None, assumptions: Sequence[cp_model.IntVar] = (),
               tie: float = 0.0, complete_hint: bool = False,
               stage_effort: float | None = None,
-              on_solution: OnSolution | None = None, fixing: Fixing | None = None) -> Result:
+              on_solution: OnSolution | None = None,
+              restriction: Restriction | None = None) -> Result:
         """Minimise ``objective`` lexicographically under CP-unit ``bounds``; the later
         stages keep the first objective within ``tie`` (relative) of its optimum, so that
         rounding noise in it cannot cost the next one (repeat the first objective at the
@@ -159,8 +167,7 @@ class Solver:
         held to in its presolve and LP workers, so the cap is on the clock); a stage cut
         short ends the solve with its plan (``proven_stages`` counts the stages proven, a
         folded repeat among them). ``on_solution`` hears of each solution of the first
-        stage. With a ``fixing`` (`mpp.cp.fixing`), only the plans it keeps are searched:
-        those with its objective at most its ``most``."""
+        stage. With a ``restriction``, only the plans it keeps are searched."""
         began = time.perf_counter()
         objective = tuple(objective)
         for name in objective + tuple(bounds or ()):
@@ -170,8 +177,8 @@ class Solver:
         model = mm.model.clone()
         for name, limit in (bounds or {}).items():
             model.add(mm.objective[name] <= limit)
-        if fixing is not None:
-            fixing.apply(mm, model)
+        if restriction is not None:
+            restriction.apply(mm, model)
         if hint is not None:
             decisions = self._add_hint(model, hint)
             if complete_hint:
@@ -227,9 +234,11 @@ class Solver:
         # proven, f1's bound follows from the plan: CP-SAT's stopped anywhere within the
         # gap, with the threads' timing, and would change the front file from run to run
         margin = slack + gap_limit(mm, first) if proven else None
+        seconds = time.perf_counter() - began
+        if time_limit is not None:
+            self.overrun = max(self.overrun, seconds - time_limit)
         return replace(self._result(objective, status, values, bound_units, solution,
-                                    time.perf_counter() - began, margin),
-                       proven_stages=proven)
+                                    seconds, margin), proven_stages=proven)
 
     def _result(self, objective, status, values, bound_units, plan, seconds,
                 margin: int | None = None) -> Result:
@@ -285,7 +294,7 @@ class Solver:
             left = math.inf if time_limit is None else time_limit - (time.perf_counter() - began)
             if effort <= 0 or left <= 0:
                 break
-            on = set(self._legs(plan))
+            on = set(self.legs(plan))
             model.add(weighted([(-1 if (a.u, a.i, a.j, a.profile) in on else 1, a.literal)
                                 for a in mm.arcs]) >= 1 - len(on))  # not these legs again
             if left < math.inf:
@@ -307,7 +316,7 @@ class Solver:
         """Every objective's CP value in ``solver``'s last solution."""
         return {n: int(solver.value(e)) for n, e in self.mission.objective.items()}
 
-    def _legs(self, plan: Plan) -> Iterator[tuple[int, int, int, str]]:
+    def legs(self, plan: Plan) -> Iterator[tuple[int, int, int, str]]:
         """The legs ``plan`` flies as the model's arcs: (UAV, from node, to node,
         profile); a UAV with a task the model does not give it flies none."""
         mm, inst = self.mission, self.instance
@@ -414,7 +423,7 @@ class Solver:
             decisions.append((mm.fly[u], flying))
             decisions += [(mm.gcs[u, g], flying and inst.gcss[g].id == up.gcs)
                           for g in mm.uav_gcss[u]]
-        on = set(self._legs(plan))
+        on = set(self.legs(plan))
         performs = {(inst.task_index[tid], inst.uav_index[uid])
                     for tid, tp in plan.tasks.items() for uid in tp.uavs}
         decisions += [(v, key in performs) for key, v in mm.x.items()]

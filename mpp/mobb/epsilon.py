@@ -91,6 +91,8 @@ class _Search:
     hints: Sequence[Plan] = ()
     first_deadline: float | None = None
     """When the first sub-solve stops at the latest (`FIRST_SOLVE_SHARE`)."""
+    given: Solver | None = None
+    """The model to solve, if one is built already."""
     solver: Solver = field(init=False)
     found: dict[tuple[int, ...], Result] = field(default_factory=dict)
     solved: list[_Solved] = field(default_factory=list)
@@ -114,7 +116,7 @@ class _Search:
     sub-solve starts with less time left than this."""
 
     def __post_init__(self) -> None:
-        self.solver = Solver(self.instance)
+        self.solver = self.given or Solver(self.instance)
         self.stage_effort = STAGE_EFFORT
         self.f1_gap = gap_limit(self.solver.mission, self.objectives[0])
         low = floors(self.solver.mission)  # the certificate's ideal point before any solve
@@ -491,7 +493,8 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
                 time_limit: float | None = None, executor: Executor | None = None,
                 workers: int | None = None, parts: int = 2,
                 on_point: Callable[[Result], None] | None = None,
-                max_subsolves: int | None = None, hints: Sequence[Plan] = ()) -> Front:
+                max_subsolves: int | None = None, hints: Sequence[Plan] = (),
+                solver: Solver | None = None) -> Front:
     """The Pareto front of ``instance`` on ``objectives`` (exact unless interrupted).
 
     On a time limit, Ctrl-C or after ``max_subsolves`` CP-SAT sub-solves (a budget that,
@@ -506,7 +509,8 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     ``stats`` holds the lower bound set (``lower_bounds``) and the certified ``gap``.
     ``hints`` (plans, e.g. the heuristic's front) hint the sub-solves. With an
     ``executor``, a 2-objective front is split into ``parts`` ranges of f2 solved
-    independently. ``on_point`` is called with each new point's `Result`.
+    independently. ``on_point`` is called with each new point's `Result`. ``solver``:
+    the instance's model, if built already (it is built otherwise).
     """
     objectives = tuple(objectives)
     if not objectives or len(set(objectives)) != len(objectives):
@@ -520,7 +524,8 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
     # the enumeration's deadline keeps the relaxation's share of the time
     solves_until = None if deadline is None else deadline - RELAXATION_SHARE * time_limit
     search = _Search(instance, objectives, solves_until, workers, on_point, max_subsolves,
-                     hints, None if deadline is None else began + FIRST_SOLVE_SHARE * time_limit)
+                     hints, None if deadline is None else began + FIRST_SOLVE_SHARE * time_limit,
+                     solver)
     interrupted = False
     try:
         if executor is not None and len(objectives) == 2 and parts > 1:

@@ -96,11 +96,11 @@ def test_the_fixed_model_finds_the_optimum_and_nothing_below(seed):
         duals = relaxations.columns.duals[name, None]
         through = through_bounds(relaxations.columns, duals)
         optimum = found.optima[name]
-        result = solver.solve((name,), fixing=fix(mission, duals, through, optimum))
+        result = solver.solve((name,), restriction=fix(mission, duals, through, optimum))
         assert result.status == Status.OPTIMAL, name
         assert result.value == pytest.approx(optimum, rel=1e-6, abs=1e-9), name
         below = optimum * (1 - 1e-3) - mission.resolution(name)
-        result = solver.solve((name,), fixing=fix(mission, duals, through, below))
+        result = solver.solve((name,), restriction=fix(mission, duals, through, below))
         assert result.status == Status.INFEASIBLE, name
 
 
@@ -121,7 +121,7 @@ def test_far_tasks_are_barred_and_the_optimum_stays():
     for t, u in fixing.barred:
         by_task.setdefault(t, set()).add(u)
     assert all(len(uavs) == 2 for uavs in by_task.values())
-    result = solver.solve(("distance_nm",), fixing=fixing)
+    result = solver.solve(("distance_nm",), restriction=fixing)
     assert result.status == Status.OPTIMAL
     assert result.value == pytest.approx(optimum, rel=1e-6)
 
@@ -138,7 +138,7 @@ def test_a_bound_below_the_relaxation_bars_every_pair(name):
     duals = relaxations.columns.duals["distance_nm", None]
     fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), duals.bound - 1.0)
     assert fixing.barred == frozenset(mission.x)
-    assert solver.solve(("distance_nm",), fixing=fixing).status == Status.INFEASIBLE
+    assert solver.solve(("distance_nm",), restriction=fixing).status == Status.INFEASIBLE
 
 
 @pytest.mark.parametrize("seed", SEEDS[:3])
