@@ -19,10 +19,10 @@ from mpp.distributed import Pool
 from mpp.errors import MppError, NoPlanError
 from mpp.front import Front
 from mpp.model import FrozenMap, Instance
+from mpp.solution import write_solution
 
 if TYPE_CHECKING:
     from mpp.cp.solve import Solver
-from mpp.solution import write_solution
 
 __all__ = ["EXACT_MAX_TASKS", "EXACT_SHARE", "METHODS", "solve", "write_solution"]
 

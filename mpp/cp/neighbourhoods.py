@@ -19,7 +19,6 @@ values, so that every plan found is no worse than the point it starts from.
 from __future__ import annotations
 
 import logging
-import math
 import random
 import time
 from collections.abc import Sequence
@@ -77,8 +76,7 @@ def neighbourhood(solver: Solver, plan: Plan, rng: random.Random) -> Neighbourho
     inst, mm = solver.instance, solver.mission
     if mm.symmetry_breaking:
         plan = canonical(inst, plan)
-    assigned = frozenset((inst.task_index[tid], inst.uav_index[uid])
-                         for tid, task in plan.tasks.items() for uid in task.uavs)
+    assigned = solver.pairs(plan)
     flying = sorted({u for _, u in assigned})
     idle = [u for u in range(len(inst.uavs)) if u not in flying]
     free = set(rng.sample(flying, min(FREED_UAVS, len(flying))))
@@ -113,7 +111,8 @@ def close_gap(solver: Solver, objectives: Sequence[str],
             break
         near = sorted(known, key=lambda entry: excess(entry[0], worst))
         values, plan = near[idle % min(STARTS, len(near))]
-        i = max(range(len(objectives)), key=lambda k: _ratio(values[k], worst[k]))
+        i = max(range(len(objectives)),
+                key=lambda k: excess(values[k:k + 1], worst[k:k + 1]))
         bounds = {n: mm.to_units(n, v + mm.resolution(n))
                   for k, (n, v) in enumerate(zip(objectives, values, strict=True)) if k != i}
         result = solver.solve((objectives[i],), bounds,
@@ -144,10 +143,3 @@ def _farthest(front: Sequence[tuple[tuple[float, ...], Plan]],
         if gap > best[0]:
             best = (gap, c)
     return best
-
-
-def _ratio(value: float, corner: float) -> float:
-    """How far ``value`` is above ``corner``, relative (infinite above a corner <= 0)."""
-    if value <= corner:
-        return 0.0
-    return math.inf if corner <= 0 else value / corner - 1

@@ -316,6 +316,12 @@ class Solver:
         """Every objective's CP value in ``solver``'s last solution."""
         return {n: int(solver.value(e)) for n, e in self.mission.objective.items()}
 
+    def pairs(self, plan: Plan) -> frozenset[tuple[int, int]]:
+        """The (task, UAV) pairs ``plan`` flies, as the model's ``x`` keys."""
+        inst = self.instance
+        return frozenset((inst.task_index[tid], inst.uav_index[uid])
+                         for tid, task in plan.tasks.items() for uid in task.uavs)
+
     def legs(self, plan: Plan) -> Iterator[tuple[int, int, int, str]]:
         """The legs ``plan`` flies as the model's arcs: (UAV, from node, to node,
         profile); a UAV with a task the model does not give it flies none."""
@@ -424,8 +430,7 @@ class Solver:
             decisions += [(mm.gcs[u, g], flying and inst.gcss[g].id == up.gcs)
                           for g in mm.uav_gcss[u]]
         on = set(self.legs(plan))
-        performs = {(inst.task_index[tid], inst.uav_index[uid])
-                    for tid, tp in plan.tasks.items() for uid in tp.uavs}
+        performs = self.pairs(plan)
         decisions += [(v, key in performs) for key, v in mm.x.items()]
         decisions += [(arc.literal, (arc.u, arc.i, arc.j, arc.profile) in on)
                       for arc in mm.arcs]

@@ -110,10 +110,6 @@ class _Search:
     unrefined: set[tuple[int, ...]] = field(default_factory=set)
     """Points whose later stages were cut short: possibly dominated, they are dropped
     when a later point is no worse (f1 up to the tie and the gap limit: `no_worse`)."""
-    overrun: float = 0.0
-    """The most seconds a sub-solve has run past its time limit: loading the model into
-    CP-SAT and its presolve are not cut by the limit (about 5 s at 100 tasks), so no
-    sub-solve starts with less time left than this."""
 
     def __post_init__(self) -> None:
         self.solver = self.given or Solver(self.instance)
@@ -131,7 +127,10 @@ class _Search:
     def out_of_budget(self) -> bool:
         if self.budget_spent():
             return True
-        return self.deadline is not None and time.monotonic() + self.overrun >= self.deadline
+        # loading the model into CP-SAT and its presolve are not cut by a solve's limit
+        # (about 5 s at 100 tasks): no sub-solve starts with less time left than that
+        return self.deadline is not None and (
+            time.monotonic() + self.solver.overrun >= self.deadline)
 
     def solve(self, order: tuple[str, ...], bounds: dict[str, int]) -> Result:
         """One lexicographic sub-solve of ``order`` (then the first again) under CP
@@ -148,8 +147,6 @@ class _Search:
                                    workers=self.workers, hint=hint, complete_hint=meets,
                                    tie=LEXICOGRAPHIC_TIE, stage_effort=self.stage_effort)
         self.subsolves += 1
-        if time_limit is not None:
-            self.overrun = max(self.overrun, result.seconds - time_limit)
         if result.plan is not None:
             key = self.key(result)
             cut = 1 <= result.proven_stages < len(stages)
