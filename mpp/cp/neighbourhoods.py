@@ -11,9 +11,11 @@ in 4 s and 5487 NM in 100 s (`docs/benchmarks.md`, "CP-SAT neighbourhoods").
 
 `close_gap` points the neighbourhoods at a front's certificate: again and again, the
 corner of the lower bound set farthest from the front (the one that sets the certified
-gap), the point nearest it, and one neighbourhood of that point's plan that lowers the
-objective in which the point exceeds the corner most, the others held at the point's
-values, so that every plan found is no worse than the point it starts from.
+gap g), the point nearest it, and one neighbourhood of that point's plan that lowers the
+objective in which the point exceeds the corner most, the others held in the box where
+a plan would lower the gap there (at most g above the corner, relative) or at the
+point's values if they are above it; a plan found is kept when it is nearer the corner
+than its start and no known point is as good everywhere.
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from ortools.sat.python import cp_model
 from mpp.cp.model import MissionModel
 from mpp.cp.solve import Result, Solver
 from mpp.cp.symmetry import canonical
-from mpp.front import dominates, excess
+from mpp.front import FLOAT_NOISE, dominates, excess
 from mpp.model import Plan
 
 log = logging.getLogger("mpp.mobb")  # the certificate's progress (`mpp.mobb.epsilon`)
@@ -93,7 +95,8 @@ def close_gap(solver: Solver, objectives: Sequence[str],
     (`time.monotonic`) from ``front`` (points on ``objectives``, with their plans): each
     solve starts from the point nearest the farthest corner (or, after a solve that
     gained nothing, the next of the `STARTS` nearest), lowers the objective in which it
-    exceeds that corner most and holds the others at its values. Ends early
+    exceeds that corner most and holds each other one at most the gap above the corner
+    (or at the start's value, if higher). Ends early
     when every corner has a point at or below it. Each solve's limit leaves room for the
     most any solve of ``solver`` has overrun its limit (`Solver.overrun`)."""
     if not front:
@@ -113,15 +116,16 @@ def close_gap(solver: Solver, objectives: Sequence[str],
         values, plan = near[idle % min(STARTS, len(near))]
         i = max(range(len(objectives)),
                 key=lambda k: excess(values[k:k + 1], worst[k:k + 1]))
-        bounds = {n: mm.to_units(n, v + mm.resolution(n))
-                  for k, (n, v) in enumerate(zip(objectives, values, strict=True)) if k != i}
+        bounds = {n: mm.to_units(n, max(v + mm.resolution(n), c + gap * abs(c)))
+                  for k, (n, v, c) in enumerate(zip(objectives, values, worst, strict=True))
+                  if k != i}
         result = solver.solve((objectives[i],), bounds,
                               restriction=neighbourhood(solver, plan, rng), hint=plan,
                               complete_hint=True, workers=workers, time_limit=limit)
         solves, idle = solves + 1, idle + 1
         point = None if result.plan is None else tuple(result.objectives[n] for n in objectives)
-        if point is not None and point[i] < values[i] and all(
-                point[k] <= values[k] + mm.resolution(n) for k, n in enumerate(objectives)):
+        if point is not None and excess(point, worst) < excess(values, worst) and not any(
+                _covers(p, point) for p, _ in known):
             found.append(result)
             known = [(p, q) for p, q in known if not dominates(point, p)] + [(point, result.plan)]
             gap, worst = _farthest(known, corners)
@@ -131,6 +135,11 @@ def close_gap(solver: Solver, objectives: Sequence[str],
     log.info("neighbourhoods: %d solves, %d plans, certified gap %.4g %% -> %.4g %% (%.1f s)",
              solves, len(found), 100 * first, 100 * gap, time.monotonic() - began)
     return found
+
+
+def _covers(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Whether point ``a`` is no worse than ``b`` anywhere (within `FLOAT_NOISE`)."""
+    return all(x <= y + FLOAT_NOISE * max(1.0, abs(y)) for x, y in zip(a, b, strict=True))
 
 
 def _farthest(front: Sequence[tuple[tuple[float, ...], Plan]],

@@ -1,12 +1,14 @@
 """CP-SAT neighbourhoods (`mpp.cp.neighbourhoods`): a neighbourhood keeps every UAV it
-does not free as it was, and the plans aimed at a corner are feasible, no worse than the
-point they start from, and never better than the brute force's front."""
+does not free as it was, and the plans aimed at a corner are feasible, nearer it than
+the point they start from, new to the front, and never better than the brute force's
+front."""
 
 from __future__ import annotations
 
 import random
 import time
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 from random_missions import brute, small_mission
@@ -15,6 +17,7 @@ from mpp.cp.neighbourhoods import _farthest, close_gap, neighbourhood
 from mpp.cp.solve import Solver
 from mpp.cp.symmetry import canonical
 from mpp.evaluate import evaluate
+from mpp.front import excess
 from mpp.heuristic import construct, lns_front
 from mpp.io import load_instance
 
@@ -73,12 +76,39 @@ def test_nothing_is_solved_when_every_corner_is_met():
     assert close_gap(solver, PAIR, [(values, plan)], corners, time.monotonic() + 60) == []
 
 
+def test_the_objectives_not_lowered_may_rise_to_the_gap_above_the_corner():
+    """Point (100, 4.4) and corner (80, 4): the excesses are 25 % and 10 %, so the gap
+    is 25 % and the solve lowers distance; makespan may rise to 4 x 1.25 = 5 h, where a
+    plan would still lower the gap. A point on the box's edge, (100, 5): makespan is
+    held at 5 h plus the model's resolution, so that its plan stays a feasible hint."""
+    instance = load_instance(ROOT / "instances/1.json")
+    solver = Solver(instance)
+    mm = solver.mission
+    plan = construct(instance)
+    asked = []
+
+    def record(objective, bounds, *, time_limit, **kwargs):
+        asked.append((objective, dict(bounds)))
+        time.sleep(time_limit)
+        return SimpleNamespace(plan=None)
+
+    solver.solve = record
+    for makespan in (4.4, 5.0):
+        close_gap(solver, PAIR, [((100.0, makespan), plan)], [(80.0, 4.0)],
+                  time.monotonic() + 0.3)
+    assert asked == [
+        (("distance_nm",), {"makespan_h": mm.to_units("makespan_h", 5.0)}),
+        (("distance_nm",), {"makespan_h": mm.to_units(
+            "makespan_h", 5.0 + mm.resolution("makespan_h"))})]
+
+
 @pytest.mark.parametrize("seed", range(6))
-def test_aimed_plans_are_no_worse_than_their_start_and_never_beat_the_brute_force(seed):
+def test_aimed_plans_come_nearer_the_corner_and_never_beat_the_brute_force(seed):
     """Tiny random missions, from the plan that regret insertion gives for makespan,
     aimed at the brute force's ideal point for 3 s: every plan found passes `evaluate`,
-    is better than the start in some objective and no worse in any (within the model's
-    resolution), and is no better than the brute force's front."""
+    is nearer the ideal point than the start (its relative excess over it lower), is
+    as good everywhere as no plan found before it, and is no better than the brute
+    force's front."""
     rng = random.Random(f"neighbourhoods:{seed}")
     while True:
         _, instance, decision_sets = small_mission(rng, 400)
@@ -91,12 +121,13 @@ def test_aimed_plans_are_no_worse_than_their_start_and_never_beat_the_brute_forc
     start = tuple(evaluate(instance, plan).objectives[n] for n in PAIR)
     solver = Solver(instance)
     found = close_gap(solver, PAIR, [(start, plan)], [ideal], time.monotonic() + 3.0, seed)
+    before = [start]
     for result in found:
         verdict = evaluate(instance, result.plan)
         assert verdict.feasible, verdict.violations
         point = tuple(verdict.objectives[n] for n in PAIR)
-        assert any(a < b for a, b in zip(point, start, strict=True))
-        assert all(a <= b + solver.mission.resolution(n) + 1e-9
-                   for a, b, n in zip(point, start, PAIR, strict=True))
+        assert excess(point, ideal) < excess(start, ideal)
+        assert not any(all(a <= b for a, b in zip(q, point, strict=True)) for q in before)
         assert any(all(t <= p + 1e-6 * max(1.0, p) for t, p in zip(q, point, strict=True))
                    for q in truth), (point, truth)
+        before.append(point)
