@@ -12,12 +12,17 @@ FLOAT_NOISE = 1e-9
 """Relative differences below this are rounding in summed objectives, not trade-offs."""
 
 
+def covers(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Whether ``a`` is no worse than ``b`` everywhere (weak dominance, minimising),
+    differences under `FLOAT_NOISE` relative counting as none."""
+    return all(x <= y + FLOAT_NOISE * max(1.0, abs(y)) for x, y in zip(a, b, strict=True))
+
+
 def dominates(a: Sequence[float], b: Sequence[float]) -> bool:
     """Whether ``a`` is no worse than ``b`` everywhere and better somewhere (minimising),
     differences under `FLOAT_NOISE` relative counting as none."""
-    tol = [FLOAT_NOISE * max(1.0, abs(y)) for y in b]
-    return all(x <= y + t for x, y, t in zip(a, b, tol, strict=True)) and any(
-        x < y - t for x, y, t in zip(a, b, tol, strict=True))
+    return covers(a, b) and any(x < y - FLOAT_NOISE * max(1.0, abs(y))
+                                for x, y in zip(a, b, strict=True))
 
 
 def excess(p: Sequence[float], c: Sequence[float]) -> float:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from mpp.front import Front, dominates, nondominated
+from mpp.front import Front, covers, dominates, nondominated
 from mpp.model import FrozenMap, Plan
 
 NOISE = 1e-10
@@ -27,6 +27,15 @@ def test_dominates(a, b, expected):
     """``a`` dominates ``b`` iff no worse everywhere and better somewhere, differences
     under 1e-9 relative counting as none."""
     assert dominates(a, b) is expected
+
+
+def test_covers_is_weak_dominance_up_to_float_noise():
+    """An equal point, or one above by float noise only, is covered but not dominated;
+    a point better in one objective and worse in the other is not covered."""
+    assert covers((1.0, 2.0), (1.0, 2.0)) and not dominates((1.0, 2.0), (1.0, 2.0))
+    assert covers((1.0, 2.0 + 1e-12), (1.0, 2.0))
+    assert not covers((1.0, 2.0 + 1e-6), (1.0, 2.0))
+    assert not covers((1.0, 3.0), (2.0, 2.0))
 
 
 def test_nondominated_keeps_the_front_sorted_by_vector():

@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from mpp.compare.runs import TARGET, Run
+from mpp.front import covers
 from mpp.ga import GAParams
 from mpp.output import atomic_file, write_folder
 
@@ -135,7 +136,7 @@ def targets(rows: list[dict], methods: Sequence[str]) -> list[str]:
 
 def beyond(points: Sequence[Sequence[float]], reference: Sequence[Sequence[float]]
            ) -> list[tuple[tuple[float, ...], tuple[float, ...]]]:
-    """The points no reference point weakly dominates (up to 1e-9 relative), each with
+    """The points no reference point covers (`mpp.front.covers`), each with
     its nearest reference point (normalised Chebyshev distance)."""
     ref = [tuple(map(float, p)) for p in reference]
     if not ref:
@@ -143,8 +144,7 @@ def beyond(points: Sequence[Sequence[float]], reference: Sequence[Sequence[float
     span = [max(p[k] for p in ref) - min(p[k] for p in ref) or 1.0 for k in range(len(ref[0]))]
     out = []
     for a in sorted({tuple(map(float, p)) for p in points}):
-        if any(all(pk <= ak + 1e-9 * max(1.0, abs(ak)) for pk, ak in zip(p, a, strict=True))
-               for p in ref):  # weakly dominated, up to floating-point noise
+        if any(covers(p, a) for p in ref):  # weakly dominated, up to floating-point noise
             continue
         near = min(ref, key=lambda p, a=a: max(abs(pk - ak) / s for pk, ak, s
                                                 in zip(p, a, span, strict=True)))

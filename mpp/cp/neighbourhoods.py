@@ -31,7 +31,7 @@ from ortools.sat.python import cp_model
 from mpp.cp.model import MissionModel
 from mpp.cp.solve import Result, Solver
 from mpp.cp.symmetry import canonical
-from mpp.front import FLOAT_NOISE, dominates, excess
+from mpp.front import covers, dominates, excess
 from mpp.model import Plan
 
 log = logging.getLogger("mpp.mobb")  # the certificate's progress (`mpp.mobb.epsilon`)
@@ -125,7 +125,7 @@ def close_gap(solver: Solver, objectives: Sequence[str],
         solves, idle = solves + 1, idle + 1
         point = None if result.plan is None else tuple(result.objectives[n] for n in objectives)
         if point is not None and excess(point, worst) < excess(values, worst) and not any(
-                _covers(p, point) for p, _ in known):
+                covers(p, point) for p, _ in known):
             found.append(result)
             known = [(p, q) for p, q in known if not dominates(point, p)] + [(point, result.plan)]
             gap, worst = _farthest(known, corners)
@@ -135,11 +135,6 @@ def close_gap(solver: Solver, objectives: Sequence[str],
     log.info("neighbourhoods: %d solves, %d plans, certified gap %.4g %% -> %.4g %% (%.1f s)",
              solves, len(found), 100 * first, 100 * gap, time.monotonic() - began)
     return found
-
-
-def _covers(a: Sequence[float], b: Sequence[float]) -> bool:
-    """Whether point ``a`` is no worse than ``b`` anywhere (within `FLOAT_NOISE`)."""
-    return all(x <= y + FLOAT_NOISE * max(1.0, abs(y)) for x, y in zip(a, b, strict=True))
 
 
 def _farthest(front: Sequence[tuple[tuple[float, ...], Plan]],
