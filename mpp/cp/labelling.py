@@ -11,16 +11,21 @@ return leg of least time l is max(E - d, L) + l at the latest d that the return 
 allows (Savelsbergh 1992, "The vehicle routing problem with time windows: minimizing
 route duration", ORSA Journal on Computing 4(2)). Labels are extended visit by visit;
 one at a task dominates another there when it is no worse in every number, has made no
-more visits, and its memory is a subset.
+more visits, its memory and its bans are subsets, and it has flown the same tasks of the
+same-UAV pairs.
 
 The memory makes the routes ng-routes (Baldacci, Mingozzi and Roberti 2011, "New route
 relaxation and pricing strategies for the vehicle routing problem", Operations Research
 59(5)): a route may not come back to a task it remembers, and it forgets each task once
 it visits one outside the task's neighbourhood (the task and its ``NG_SIZE`` - 1 nearest).
-Left out, so that it stays a relaxation of the CP-SAT pricing: the time network's least
-differences between tasks that are not consecutive, and the vehicle dependencies. The
-routes it returns are those of its labels that are elementary and keep every rule
-(`flown_back`).
+Beside the memory, a label keeps bans that it never forgets, so that the vehicle
+dependencies and the time network's order hold exactly: a visit bans its different-UAV
+partners and every task the time network starts after it begins (``apart[a, b] > 0``: a
+before b); a same-UAV pair's second task is owed once the first is flown, and a route
+closes only with nothing owed. Left out, so that it stays a relaxation of the CP-SAT
+pricing: how far apart, beyond that order, the time network sets two tasks that are not
+consecutive. The routes it returns are those of its labels that are elementary and keep
+every rule (`flown_back`).
 """
 
 from __future__ import annotations
@@ -53,6 +58,11 @@ MAX_TASKS = 62
 
 _BLOCK = 512
 """Labels compared at once in the dominance test (memory is block x labels)."""
+
+MEMORY, BANNED, PAIRS, OWED = range(4)
+"""A label's bit sets of positions (columns of its masks): the ng-memory; the tasks it
+may never visit (`Labelling.bans`); the tasks of same-UAV pairs it has flown; those it
+owes (the partners of these, not yet flown)."""
 
 
 class Priced(NamedTuple):
@@ -93,6 +103,29 @@ class Labelling:
         self.spend = spend
         self.most = np.array([b.most for b in rules.budgets], dtype=np.int64)
         self._neighbourhoods()
+        self._dependencies()
+
+    def _dependencies(self) -> None:
+        """Per node, as bit sets of positions: ``bans``, the tasks a visit rules out for
+        good (its different-UAV partners, the tasks the time network starts before it,
+        and itself if it is in a same-UAV pair); ``owes``, its same-UAV partners; and
+        ``paired``, itself if it is in a same-UAV pair."""
+        rules, size = self.rules, self.size
+        self.bans = np.zeros(size, dtype=np.int64)
+        self.owes = np.zeros(size, dtype=np.int64)
+        self.paired = np.zeros(size, dtype=np.int64)
+        for a, b in rules.exclusive:
+            self.bans[a + 1] |= 1 << b
+            self.bans[b + 1] |= 1 << a
+        for (a, b), least in rules.apart.items():
+            if least > 0:  # b starts after a: once b is flown, a cannot follow
+                self.bans[b + 1] |= 1 << a
+        for a, b in rules.together:
+            self.owes[a + 1] |= 1 << b
+            self.owes[b + 1] |= 1 << a
+            for k in (a, b):
+                self.bans[k + 1] |= 1 << k
+                self.paired[k + 1] = 1 << k
 
     def _neighbourhoods(self) -> None:
         """Each task's neighbourhood as a bit set of positions (``near[j]`` for node j):
@@ -162,34 +195,34 @@ class Labelling:
         cost, least return); None if the labels outgrow `MAX_LABELS` or the
         ``deadline`` comes first."""
         size = self.size
-        # a label: node, keys (cost, E, L, -D, spent...), memory, parent (into history)
+        # a label: node, keys (cost, E, L, -D, spent...), masks, parent (into history)
         first = np.flatnonzero(self.arc[DEPOT, 1:]) + 1
+        masks, alive = self._visit(np.zeros((len(first), 4), dtype=np.int64), first)
         lo = self.least[DEPOT, first]
         keys = np.column_stack([cost[DEPOT, first], np.maximum(self.early[first], lo), lo,
                                 lo - self.late[first], self.spend[:, DEPOT, first].T])
-        ok = (keys[:, 1] <= self.late[first]) & (keys[:, 4:] <= self.most).all(axis=1) & (
-            keys[:, 0] + to_go[size - 2, first] < 0)
-        nodes, keys = first[ok], keys[ok]
-        memory = np.left_shift(1, nodes - 1)
+        ok = alive & (keys[:, 1] <= self.late[first]) & (
+            keys[:, 4:] <= self.most).all(axis=1) & (keys[:, 0] + to_go[size - 2, first] < 0)
+        nodes, keys, masks = first[ok], keys[ok], masks[ok]
         parent = np.full(len(nodes), -1, dtype=np.int64)
         history: list[tuple[np.ndarray, np.ndarray]] = []  # per level: nodes, parents
         kept = {j: np.empty((0, keys.shape[1])) for j in range(1, size)}
-        kept_memory = {j: np.empty(0, dtype=np.int64) for j in range(1, size)}
+        kept_masks = {j: np.empty((0, 4), dtype=np.int64) for j in range(1, size)}
         best, found, total, offset = 0.0, [], 0, 0
         for visits in range(1, size):
-            nodes, keys, memory, parent = self._dominant(nodes, keys, memory, parent,
-                                                         kept, kept_memory)
+            nodes, keys, masks, parent = self._dominant(nodes, keys, masks, parent,
+                                                        kept, kept_masks)
             total += len(nodes)
             if total > MAX_LABELS or time.monotonic() > deadline:
                 return None
             history.append((nodes, parent))
-            least, closed = self._close(nodes, keys, cost, back)
+            least, closed = self._close(nodes, keys, masks, cost, back)
             best = min(best, least)
             found += [(offset + k, rc, home) for k, rc, home in closed]
             if visits == size - 1 or not len(nodes):
                 break
-            nodes, keys, memory, parent = self._extend(nodes, keys, memory, cost,
-                                                       to_go[size - 2 - visits], offset)
+            nodes, keys, masks, parent = self._extend(nodes, keys, masks, cost,
+                                                      to_go[size - 2 - visits], offset)
             offset += len(history[-1][0])
         node_of = np.concatenate([h[0] for h in history])
         parent_of = np.concatenate([h[1] for h in history])
@@ -210,34 +243,48 @@ class Labelling:
             rows.append(np.minimum(rows[-1], (cost + rows[-1][None, :]).min(axis=1)))
         return np.array(rows)
 
-    def _close(self, nodes: np.ndarray, keys: np.ndarray, cost: np.ndarray, back: int
-               ) -> tuple[float, list[tuple[int, float, int]]]:
-        """The least reduced cost of the labels' routes closed by a return leg, and the
-        closed routes of negative reduced cost: (label, reduced cost, least return)."""
+    def _close(self, nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray, cost: np.ndarray,
+               back: int) -> tuple[float, list[tuple[int, float, int]]]:
+        """The least reduced cost of the labels' routes closed by a return leg (those that
+        owe no task), and the closed routes of negative reduced cost: (label, reduced
+        cost, least return)."""
         home = self.least[nodes, DEPOT]
         e, span_least, latest = keys[:, 1] + home, keys[:, 2] + home, -keys[:, 3]
         # the departure that keeps the span: at least e - span; the return cap: at most
         depart = np.maximum(0, e - self.rules.span)
         ok = self.arc[nodes, DEPOT] & (span_least <= self.rules.span) & (e <= back) & (
             depart <= np.minimum(latest, back - span_least)) & (
-            (keys[:, 4:] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1)
+            (keys[:, 4:] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1) & (
+            masks[:, OWED] == 0)
         rc = keys[:, 0] + cost[nodes, DEPOT]
         ok &= rc < 0
         returns = np.maximum(e, depart + span_least)
         closed = [(int(k), float(rc[k]), int(returns[k])) for k in np.flatnonzero(ok)]
         return (float(rc[ok].min()) if ok.any() else 0.0), closed
 
-    def _extend(self, nodes: np.ndarray, keys: np.ndarray, memory: np.ndarray,
+    def _visit(self, masks: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The masks of labels with ``masks`` once they visit nodes ``j``, and which of
+        the visits are allowed: j neither remembered nor banned, and no task owed then
+        banned."""
+        allowed = (((masks[:, MEMORY] | masks[:, BANNED]) >> (j - 1)) & 1) == 0
+        new = np.empty_like(masks)
+        new[:, MEMORY] = (masks[:, MEMORY] & self.near[j]) | np.left_shift(1, j - 1)
+        new[:, BANNED] = masks[:, BANNED] | self.bans[j]
+        new[:, PAIRS] = masks[:, PAIRS] | self.paired[j]
+        new[:, OWED] = (masks[:, OWED] | self.owes[j]) & ~new[:, PAIRS]
+        return new, allowed & ((new[:, OWED] & new[:, BANNED]) == 0)
+
+    def _extend(self, nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray,
                 cost: np.ndarray, to_go: np.ndarray, offset: int
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Every label one visit further, where the legs, windows and budgets allow and
-        the bound ``to_go`` leaves a negative reduced cost possible."""
+        """Every label one visit further, where the legs, windows, budgets and masks
+        allow and the bound ``to_go`` leaves a negative reduced cost possible."""
         label, j = np.nonzero(self.arc[nodes, :])
         j_ok = j != DEPOT
         label, j = label[j_ok], j[j_ok]
+        masks, allowed = self._visit(masks[label], j)
+        label, j, masks = label[allowed], j[allowed], masks[allowed]
         i = nodes[label]
-        fresh = ((memory[label] >> (j - 1)) & 1) == 0
-        label, j, i = label[fresh], j[fresh], i[fresh]
         step = self.least[i, j]
         old = keys[label]
         e = np.maximum(self.early[j], old[:, 1] + step)
@@ -247,18 +294,16 @@ class Labelling:
         value = old[:, 0] + cost[i, j]
         ok = (e <= self.late[j]) & (spent <= self.most).all(axis=1) & (value + to_go[j] < 0)
         new = np.column_stack([value, e, span_least, minus_latest, spent])[ok]
-        label, j, i = label[ok], j[ok], i[ok]
-        remembered = (memory[label] & self.near[j]) | np.left_shift(1, j - 1)
-        return j, new, remembered, offset + label
+        return j[ok], new, masks[ok], offset + label[ok]
 
-    def _dominant(self, nodes: np.ndarray, keys: np.ndarray, memory: np.ndarray,
+    def _dominant(self, nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray,
                   parent: np.ndarray, kept: dict[int, np.ndarray],
-                  kept_memory: dict[int, np.ndarray]
+                  kept_masks: dict[int, np.ndarray]
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The new labels no other label dominates (a kept one, or a new one before it in
         lexicographic order, which is all that can), added to ``kept``."""
-        order = np.lexsort((memory, *keys.T[::-1], nodes))
-        nodes, keys, memory, parent = nodes[order], keys[order], memory[order], parent[order]
+        order = np.lexsort((*masks.T[::-1], *keys.T[::-1], nodes))
+        nodes, keys, masks, parent = nodes[order], keys[order], masks[order], parent[order]
         alive = np.ones(len(nodes), dtype=bool)
         bounds = np.searchsorted(nodes, np.arange(self.size + 1))
         for j in range(1, self.size):
@@ -267,33 +312,37 @@ class Labelling:
                 continue
             for lo in range(a, b, _BLOCK):  # each block against the kept, then itself
                 hi = min(b, lo + _BLOCK)
-                live = lo + np.flatnonzero(~_dominated(keys[lo:hi], memory[lo:hi], kept[j],
-                                                       kept_memory[j]))
-                k, km = keys[live], memory[live]
+                live = lo + np.flatnonzero(~_dominated(keys[lo:hi], masks[lo:hi], kept[j],
+                                                       kept_masks[j]))
+                k, km = keys[live], masks[live]
                 over = _dominance(k, km, k, km) & np.tri(len(live), k=-1, dtype=bool).T
                 live = live[~over.any(axis=0)]
                 alive[lo:hi] = False
                 alive[live] = True
                 kept[j] = np.concatenate([kept[j], keys[live]])
-                kept_memory[j] = np.concatenate([kept_memory[j], memory[live]])
-        return nodes[alive], keys[alive], memory[alive], parent[alive]
+                kept_masks[j] = np.concatenate([kept_masks[j], masks[live]])
+        return nodes[alive], keys[alive], masks[alive], parent[alive]
 
 
-def _dominance(keys: np.ndarray, memory: np.ndarray, other: np.ndarray,
-               other_memory: np.ndarray) -> np.ndarray:
-    """``over[a, b]``: label a (``keys``, ``memory``) dominates label b of ``other``."""
-    over = (memory[:, None] & ~other_memory[None, :]) == 0
+def _dominance(keys: np.ndarray, masks: np.ndarray, other: np.ndarray,
+               other_masks: np.ndarray) -> np.ndarray:
+    """``over[a, b]``: label a (``keys``, ``masks``) dominates label b of ``other``: its
+    memory and bans are subsets of b's and it has flown the same paired tasks (so it
+    owes the same)."""
+    over = masks[:, None, PAIRS] == other_masks[None, :, PAIRS]
+    for c in (MEMORY, BANNED):
+        over &= (masks[:, None, c] & ~other_masks[None, :, c]) == 0
     for c in range(keys.shape[1]):
         over &= keys[:, None, c] <= other[None, :, c]
     return over
 
 
-def _dominated(keys: np.ndarray, memory: np.ndarray, kept: np.ndarray,
-               kept_memory: np.ndarray) -> np.ndarray:
-    """Which labels (``keys``, ``memory``) some ``kept`` label dominates."""
+def _dominated(keys: np.ndarray, masks: np.ndarray, kept: np.ndarray,
+               kept_masks: np.ndarray) -> np.ndarray:
+    """Which labels (``keys``, ``masks``) some ``kept`` label dominates."""
     if not len(kept):
         return np.zeros(len(keys), dtype=bool)
-    return _dominance(kept, kept_memory, keys, memory).any(axis=0)
+    return _dominance(kept, kept_masks, keys, masks).any(axis=0)
 
 
 def flown_back(rules: RouteRules, path: Sequence[int], back_by: int | None = None

@@ -4,10 +4,13 @@ and inside the column generation (still a bound below every plan)."""
 
 from __future__ import annotations
 
+import dataclasses
 import random
-from itertools import pairwise
+from itertools import pairwise, permutations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from random_missions import brute, small_mission
 
 import mpp.cp.labelling as labelling
@@ -89,6 +92,91 @@ def test_a_label_that_remembers_more_does_not_dominate_one_that_forgot_by_hand()
     assert result.routes[0][0] == (1, 2, 0)
 
 
+def _with(rules: RouteRules, **changes) -> RouteRules:
+    return dataclasses.replace(rules, **changes)
+
+
+def test_a_different_uav_pair_is_never_flown_together_by_hand():
+    """Tasks 0 and 1 at -5, legs at 1: the pair (-7) is the least unless the two must
+    fly on different UAVs; then a task alone (-3) is."""
+    rules = _rules((0, 0), (1000, 1000))
+    assert _price(rules, [-5.0, -5.0]).least == pytest.approx(-7.0)
+    priced = _price(_with(rules, exclusive=((0, 1),)), [-5.0, -5.0])
+    assert priced.least == pytest.approx(-3.0)
+    assert {route for route, _, _ in priced.routes} == {(0,), (1,)}
+
+
+def test_a_same_uav_pair_is_flown_both_or_neither_by_hand():
+    """Task 0 at -5, task 1 at +1, legs at 1: task 0 alone (-3) is the least unless the
+    two must fly on the same UAV; then the pair (-1) is."""
+    rules = _rules((0, 0), (1000, 1000))
+    assert _price(rules, [-5.0, 1.0]).least == pytest.approx(-3.0)
+    priced = _price(_with(rules, together=((0, 1),)), [-5.0, 1.0])
+    assert priced.least == pytest.approx(-1.0)
+    assert {frozenset(route) for route, _, _ in priced.routes} == {frozenset({0, 1})}
+    assert _price(_with(rules, together=((0, 1),)), [-5.0, 2.5]).least == 0.0
+
+
+def test_the_time_networks_order_holds_between_tasks_not_consecutive_by_hand():
+    """Three tasks at -5, legs at 1 but those out of task 0 at 100, and task 1 starting
+    at least 50 units after task 0: the route 1, 2, 0 (-11) breaks that order, so the
+    least is a pair without both 0 and 1 (-7)."""
+    rules = _rules((0, 0, 0), (1000, 1000, 1000))
+    legs = dict.fromkeys(rules.least, 1.0)
+    legs[1, 2] = legs[1, 3] = 100.0  # nodes are tasks + 1
+    assert Labelling(rules).price(legs, [-5.0] * 3).least == pytest.approx(-11.0)
+    priced = Labelling(_with(rules, apart={(0, 1): 50})).price(legs, [-5.0] * 3)
+    assert priced.least == pytest.approx(-7.0)
+    flown = {frozenset(route) for route, _, _ in priced.routes}
+    assert {frozenset({1, 2}), frozenset({0, 2})} <= flown and frozenset({0, 1, 2}) not in flown
+
+
+@st.composite
+def _ruled_routes(draw):
+    """Up to five tasks with random windows, task costs, leg costs, vehicle dependencies
+    and least differences."""
+    n = draw(st.integers(1, 5))
+    early = tuple(draw(st.integers(0, 60)) for _ in range(n))
+    late = tuple(e + draw(st.integers(0, 60)) for e in early)
+    pairs = [(a, b) for a in range(n) for b in range(n) if a < b]
+    chosen = draw(st.lists(st.sampled_from(pairs), unique=True, max_size=3)) if pairs else []
+    kinds = [draw(st.sampled_from(["together", "exclusive", "apart"])) for _ in chosen]
+    apart = {}
+    for (a, b), kind in zip(chosen, kinds, strict=True):
+        if kind == "apart":
+            apart[(a, b) if draw(st.booleans()) else (b, a)] = draw(st.integers(-20, 40))
+    rules = _with(_rules(early, late, span=draw(st.integers(20, 120))), apart=apart,
+                  together=tuple(p for p, k in zip(chosen, kinds, strict=True) if k == "together"),
+                  exclusive=tuple(p for p, k in zip(chosen, kinds, strict=True)
+                                  if k == "exclusive"))
+    legs = {leg: draw(st.integers(0, 8)) / 2 for leg in rules.least}
+    tasks = [draw(st.integers(-12, 2)) / 2 for _ in range(n)]
+    return rules, legs, tasks
+
+
+@settings(max_examples=150, deadline=None)
+@given(_ruled_routes())
+def test_the_labelling_never_passes_the_brute_force_and_equals_it_without_differences(case):
+    """Against every ordered subset of tasks that `flown_back` accepts: the least is at
+    most the best such route (or 0), equal to it where no least difference is set, and
+    every route returned is one of them at its cost."""
+    rules, legs, tasks = case
+    best, routes = 0.0, {}
+    for k in range(1, len(tasks) + 1):
+        for path in permutations(range(len(tasks)), k):
+            if flown_back(rules, list(path)) is not None:
+                nodes = [0, *(p + 1 for p in path), 0]
+                routes[path] = sum(legs[i, j] for i, j in pairwise(nodes)) + sum(
+                    tasks[p] for p in path)
+                best = min(best, routes[path])
+    priced = Labelling(rules).price(legs, tasks)
+    assert priced.least <= best + 1e-9
+    if not rules.apart:
+        assert priced.least == pytest.approx(best)
+    for path, reduced, _ in priced.routes:
+        assert reduced == pytest.approx(routes[path])
+
+
 def _pricings(seed: str):
     """A random mission's column generation, its flyers and random task duals."""
     rng = random.Random(seed)
@@ -131,15 +219,15 @@ def test_the_labelling_is_below_cp_sats_optimum_and_its_routes_keep_every_rule(s
 
 
 @pytest.mark.parametrize("seed", SEEDS)
-def test_without_rules_across_tasks_the_labelling_is_cp_sats_optimum(seed, monkeypatch):
-    """Where the UAV has no least differences between tasks and no vehicle
-    dependencies, and neighbourhoods hold every task, both search the same routes."""
+def test_without_least_differences_the_labelling_is_cp_sats_optimum(seed, monkeypatch):
+    """Where the UAV has no least differences between tasks, and neighbourhoods hold
+    every task, both search the same routes: the vehicle dependencies hold exactly."""
     monkeypatch.setattr(labelling, "NG_SIZE", 64)
     generation, duals = _pricings(seed)
     compared = 0
     for u in generation.flyers:
         rules = generation.rules(u)
-        if rules.apart or rules.together or rules.exclusive or rules.barred:
+        if rules.apart:
             continue
         slack = (len(rules.tasks) + 2) / COST_SCALE
         for name in SUMMED:
