@@ -3,7 +3,9 @@ relaxation's fast pricing (`mpp.cp.columns`), exact over a superset of the route
 CP-SAT pricing searches, so that its least is a valid Lagrangian bound.
 
 A label is a partial route from the base to a task: its cost less the duals, what it
-spent of each budget (`RouteRules.budgets`), its visits, and its timing as three numbers:
+spent of each budget (`RouteRules.budgets`), its visits, the least time since it flew
+each task that another may follow by at most so long (below), and its timing as three
+numbers:
 the earliest start ``E`` of its last task, the least time ``L`` from departure to that
 start, and the latest departure ``D`` that keeps every window. Any departure d <= D
 then starts the last task at max(E, d + L), so the least span of the route closed by a
@@ -22,10 +24,12 @@ Beside the memory, a label keeps bans that it never forgets, so that the vehicle
 dependencies and the time network's order hold exactly: a visit bans its different-UAV
 partners and every task the time network starts after it begins (``apart[a, b] > 0``: a
 before b); a same-UAV pair's second task is owed once the first is flown, and a route
-closes only with nothing owed. Left out, so that it stays a relaxation of the CP-SAT
-pricing: how far apart, beyond that order, the time network sets two tasks that are not
-consecutive. The routes it returns are those of its labels that are elementary and keep
-every rule (`flown_back`).
+closes only with nothing owed. Where the time network lets a start at most w after b
+(``apart[a, b] = -w <= 0``), a label that flew b counts the least time since, and may
+visit a only within w. Left out, so that it stays a relaxation of the CP-SAT pricing:
+the waits those least times leave out, and the least differences between tasks that
+are not consecutive beyond that order and those limits. The routes it returns are those
+of its labels that are elementary and keep every rule (`flown_back`).
 """
 
 from __future__ import annotations
@@ -44,7 +48,7 @@ from mpp.cp.route_rules import RESOURCES, RouteRules
 NG_SIZE = 8
 """A task's neighbourhood: itself and its nearest tasks (by leg distance)."""
 
-MAX_LABELS = 20_000
+MAX_LABELS = 40_000
 """Labels kept at most in one pricing; beyond it the labelling gives up."""
 
 MAX_GROWTH = 10
@@ -104,6 +108,27 @@ class Labelling:
         self.most = np.array([b.most for b in rules.budgets], dtype=np.int64)
         self._neighbourhoods()
         self._dependencies()
+        self._limits()
+
+    def _limits(self) -> None:
+        """The tasks that another may follow by at most some time: ``since[j]`` the
+        column of node j among them (-1 if none), ``within[j, c]`` the most time from
+        that task's start to node j's (infinity if no limit), and per column the
+        tasks so limited (``limited``, a bit set) and their largest limit (``reach``):
+        past it, they are banned and the column is no longer counted."""
+        pairs = [(a, b, -least) for (a, b), least in self.rules.apart.items() if least <= 0]
+        sources = sorted({b for _, b, _ in pairs})
+        self.since = np.full(self.size, -1, dtype=np.int64)
+        self.since[[b + 1 for b in sources]] = np.arange(len(sources))
+        self.within = np.full((self.size, len(sources)), np.inf)
+        self.limited = np.zeros(len(sources), dtype=np.int64)
+        for a, b, most in pairs:
+            c = self.since[b + 1]
+            self.within[a + 1, c] = min(self.within[a + 1, c], most)
+            self.limited[c] |= 1 << a
+        self.reach = np.where(np.isinf(self.within), -np.inf, self.within).max(axis=0, initial=0)
+        self.spent = slice(4, 4 + len(self.most))
+        """The keys' columns of the budgets spent; the least times since follow."""
 
     def _dependencies(self) -> None:
         """Per node, as bit sets of positions: ``bans``, the tasks a visit rules out for
@@ -199,10 +224,14 @@ class Labelling:
         first = np.flatnonzero(self.arc[DEPOT, 1:]) + 1
         masks, alive = self._visit(np.zeros((len(first), 4), dtype=np.int64), first)
         lo = self.least[DEPOT, first]
+        since = np.full((len(first), self.within.shape[1]), -np.inf)  # nothing flown yet
+        masks, since, timely = self._timed(masks, since, first)
+        alive &= timely
         keys = np.column_stack([cost[DEPOT, first], np.maximum(self.early[first], lo), lo,
-                                lo - self.late[first], self.spend[:, DEPOT, first].T])
+                                lo - self.late[first], self.spend[:, DEPOT, first].T, since])
         ok = alive & (keys[:, 1] <= self.late[first]) & (
-            keys[:, 4:] <= self.most).all(axis=1) & (keys[:, 0] + to_go[size - 2, first] < 0)
+            keys[:, self.spent] <= self.most).all(axis=1) & (
+            keys[:, 0] + to_go[size - 2, first] < 0)
         nodes, keys, masks = first[ok], keys[ok], masks[ok]
         parent = np.full(len(nodes), -1, dtype=np.int64)
         history: list[tuple[np.ndarray, np.ndarray]] = []  # per level: nodes, parents
@@ -210,10 +239,12 @@ class Labelling:
         kept_masks = {j: np.empty((0, 4), dtype=np.int64) for j in range(1, size)}
         best, found, total, offset = 0.0, [], 0, 0
         for visits in range(1, size):
-            nodes, keys, masks, parent = self._dominant(nodes, keys, masks, parent,
-                                                        kept, kept_masks)
+            dominant = self._dominant(nodes, keys, masks, parent, kept, kept_masks, deadline)
+            if dominant is None:
+                return None
+            nodes, keys, masks, parent = dominant
             total += len(nodes)
-            if total > MAX_LABELS or time.monotonic() > deadline:
+            if total > MAX_LABELS:
                 return None
             history.append((nodes, parent))
             least, closed = self._close(nodes, keys, masks, cost, back)
@@ -254,7 +285,7 @@ class Labelling:
         depart = np.maximum(0, e - self.rules.span)
         ok = self.arc[nodes, DEPOT] & (span_least <= self.rules.span) & (e <= back) & (
             depart <= np.minimum(latest, back - span_least)) & (
-            (keys[:, 4:] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1) & (
+            (keys[:, self.spent] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1) & (
             masks[:, OWED] == 0)
         rc = keys[:, 0] + cost[nodes, DEPOT]
         ok &= rc < 0
@@ -274,6 +305,20 @@ class Labelling:
         new[:, OWED] = (masks[:, OWED] | self.owes[j]) & ~new[:, PAIRS]
         return new, allowed & ((new[:, OWED] & new[:, BANNED]) == 0)
 
+    def _timed(self, masks: np.ndarray, since: np.ndarray, j: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The masks and least times ``since`` of labels that just flew nodes ``j``
+        (j's own time 0; a time past its reach banning its limited tasks and counted
+        no more), and which labels still owe no banned task."""
+        masks, since = masks.copy(), since.copy()
+        rows = np.flatnonzero(self.since[j] >= 0)
+        since[rows, self.since[j[rows]]] = 0.0
+        for c in np.flatnonzero((since > self.reach).any(axis=0)):
+            late = since[:, c] > self.reach[c]
+            masks[late, BANNED] |= self.limited[c]
+            since[late, c] = -np.inf
+        return masks, since, (masks[:, OWED] & masks[:, BANNED]) == 0
+
     def _extend(self, nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray,
                 cost: np.ndarray, to_go: np.ndarray, offset: int
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -290,18 +335,24 @@ class Labelling:
         e = np.maximum(self.early[j], old[:, 1] + step)
         span_least = old[:, 2] + step
         minus_latest = np.maximum(old[:, 3], span_least - self.late[j])
-        spent = old[:, 4:] + self.spend[:, i, j].T
+        spent = old[:, self.spent] + self.spend[:, i, j].T
+        since = old[:, self.spent.stop:] + step[:, None]
         value = old[:, 0] + cost[i, j]
-        ok = (e <= self.late[j]) & (spent <= self.most).all(axis=1) & (value + to_go[j] < 0)
-        new = np.column_stack([value, e, span_least, minus_latest, spent])[ok]
-        return j[ok], new, masks[ok], offset + label[ok]
+        ok = (e <= self.late[j]) & (spent <= self.most).all(axis=1) & (
+            since <= self.within[j]).all(axis=1) & (value + to_go[j] < 0)
+        j, label, masks, since = j[ok], label[ok], masks[ok], since[ok]
+        masks, since, timely = self._timed(masks, since, j)
+        new = np.column_stack([value[ok], e[ok], span_least[ok], minus_latest[ok], spent[ok],
+                               since])[timely]
+        return j[timely], new, masks[timely], offset + label[timely]
 
     def _dominant(self, nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray,
                   parent: np.ndarray, kept: dict[int, np.ndarray],
-                  kept_masks: dict[int, np.ndarray]
-                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                  kept_masks: dict[int, np.ndarray], deadline: float
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
         """The new labels no other label dominates (a kept one, or a new one before it in
-        lexicographic order, which is all that can), added to ``kept``."""
+        lexicographic order, which is all that can), added to ``kept``; None if the
+        ``deadline`` comes first."""
         order = np.lexsort((*masks.T[::-1], *keys.T[::-1], nodes))
         nodes, keys, masks, parent = nodes[order], keys[order], masks[order], parent[order]
         alive = np.ones(len(nodes), dtype=bool)
@@ -311,6 +362,8 @@ class Labelling:
             if a == b:
                 continue
             for lo in range(a, b, _BLOCK):  # each block against the kept, then itself
+                if time.monotonic() > deadline:
+                    return None
                 hi = min(b, lo + _BLOCK)
                 live = lo + np.flatnonzero(~_dominated(keys[lo:hi], masks[lo:hi], kept[j],
                                                        kept_masks[j]))

@@ -131,6 +131,21 @@ def test_the_time_networks_order_holds_between_tasks_not_consecutive_by_hand():
     assert {frozenset({1, 2}), frozenset({0, 2})} <= flown and frozenset({0, 1, 2}) not in flown
 
 
+def test_a_task_that_must_follow_another_soon_is_not_reached_too_late_by_hand():
+    """Three tasks at -5, legs of 10 units at 1 but those into task 0 and from 0 to 1 at
+    100, and task 1 starting at most 15 units after task 0: the route 0, 2, 1 (-11)
+    reaches task 1 20 units after task 0, so the least is a pair (-7)."""
+    rules = _rules((0, 0, 0), (1000, 1000, 1000))
+    legs = dict.fromkeys(rules.least, 1.0)
+    legs[2, 1] = legs[3, 1] = legs[1, 2] = 100.0  # nodes are tasks + 1
+    assert Labelling(rules).price(legs, [-5.0] * 3).least == pytest.approx(-11.0)
+    limited = _with(rules, apart={(1, 0): -15})
+    assert flown_back(limited, [0, 2, 1]) is None
+    priced = Labelling(limited).price(legs, [-5.0] * 3)
+    assert priced.least == pytest.approx(-7.0)
+    assert frozenset({0, 1, 2}) not in {frozenset(route) for route, _, _ in priced.routes}
+
+
 @st.composite
 def _ruled_routes(draw):
     """Up to five tasks with random windows, task costs, leg costs, vehicle dependencies
