@@ -5,9 +5,8 @@ CP-SAT pricing searches, so that its least is a valid Lagrangian bound.
 A label is a partial route from the base to a task: its cost less the duals, what it
 spent of each budget (`RouteRules.budgets`), its visits, the least time since it flew
 each task that another may follow by at most so long (below), and its timing as three
-numbers:
-the earliest start ``E`` of its last task, the least time ``L`` from departure to that
-start, and the latest departure ``D`` that keeps every window. Any departure d <= D
+numbers: the earliest start ``E`` of its last task, the least time ``L`` from departure
+to that start, and the latest departure ``D`` that keeps every window. Any departure d <= D
 then starts the last task at max(E, d + L), so the least span of the route closed by a
 return leg of least time l is max(E - d, L) + l at the latest d that the return cap
 allows (Savelsbergh 1992, "The vehicle routing problem with time windows: minimizing
@@ -22,13 +21,14 @@ relaxation and pricing strategies for the vehicle routing problem", Operations R
 it visits one outside the task's neighbourhood (the task and its ``NG_SIZE`` - 1 nearest).
 Beside the memory, a label keeps bans that it never forgets, so that the vehicle
 dependencies and the time network's order hold exactly: a visit bans its different-UAV
-partners and every task the time network starts after it begins (``apart[a, b] > 0``: a
-before b); a same-UAV pair's second task is owed once the first is flown, and a route
-closes only with nothing owed. Where the time network lets a start at most w after b
-(``apart[a, b] = -w <= 0``), a label that flew b counts the least time since, and may
-visit a only within w. Left out, so that it stays a relaxation of the CP-SAT pricing:
-the waits those least times leave out, and the least differences between tasks that
-are not consecutive beyond that order and those limits. The routes it returns are those
+partners and every task the time network starts before it (``apart[a, b] > 0``: a before
+b, so a visit of b bans a); a same-UAV pair's second task is owed once the first is
+flown, and a route closes only with nothing owed. Where the time network lets a start
+at most w after b (``apart[a, b] = -w <= 0``), a label that flew b counts the least
+time since, and may visit a only within w (past w, a is banned). Left out, so that it
+stays a relaxation of the CP-SAT pricing: the waits those least times leave out, and
+the least differences between tasks that are not consecutive beyond that order and
+those limits. The routes it returns are those
 of its labels that are elementary and keep every rule (`flown_back`).
 """
 
