@@ -106,6 +106,8 @@ class Labelling:
                 spend[r, i, j] = value + (budget.tasks[j - 1] if j != DEPOT else 0)
         self.spend = spend
         self.most = np.array([b.most for b in rules.budgets], dtype=np.int64)
+        self.spent = slice(4, 4 + len(self.most))
+        """The keys' columns of the budgets spent; the least times since follow."""
         self._neighbourhoods()
         self._dependencies()
         self._limits()
@@ -127,8 +129,6 @@ class Labelling:
             self.within[a + 1, c] = min(self.within[a + 1, c], most)
             self.limited[c] |= 1 << a
         self.reach = np.where(np.isinf(self.within), -np.inf, self.within).max(axis=0, initial=0)
-        self.spent = slice(4, 4 + len(self.most))
-        """The keys' columns of the budgets spent; the least times since follow."""
 
     def _dependencies(self) -> None:
         """Per node, as bit sets of positions: ``bans``, the tasks a visit rules out for
@@ -295,22 +295,21 @@ class Labelling:
 
     def _visit(self, masks: np.ndarray, j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The masks of labels with ``masks`` once they visit nodes ``j``, and which of
-        the visits are allowed: j neither remembered nor banned, and no task owed then
-        banned."""
+        the visits are allowed: j neither remembered nor banned (`_timed` drops those
+        that then owe a banned task)."""
         allowed = (((masks[:, MEMORY] | masks[:, BANNED]) >> (j - 1)) & 1) == 0
         new = np.empty_like(masks)
         new[:, MEMORY] = (masks[:, MEMORY] & self.near[j]) | np.left_shift(1, j - 1)
         new[:, BANNED] = masks[:, BANNED] | self.bans[j]
         new[:, PAIRS] = masks[:, PAIRS] | self.paired[j]
         new[:, OWED] = (masks[:, OWED] | self.owes[j]) & ~new[:, PAIRS]
-        return new, allowed & ((new[:, OWED] & new[:, BANNED]) == 0)
+        return new, allowed
 
     def _timed(self, masks: np.ndarray, since: np.ndarray, j: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The masks and least times ``since`` of labels that just flew nodes ``j``
         (j's own time 0; a time past its reach banning its limited tasks and counted
-        no more), and which labels still owe no banned task."""
-        masks, since = masks.copy(), since.copy()
+        no more), updated in place, and which labels owe no banned task."""
         rows = np.flatnonzero(self.since[j] >= 0)
         since[rows, self.since[j[rows]]] = 0.0
         for c in np.flatnonzero((since > self.reach).any(axis=0)):
