@@ -52,7 +52,16 @@ FIX_SHARE = 0.3
 levels)."""
 
 FIXING_STEP = 0.0025
-"""The first level of `levels` above the relaxation's bound (relative)."""
+"""The first level of `levels` above the relaxation's bound (relative), and the least
+step between two of its levels."""
+
+LEVEL_GROWTH = 4.0
+"""A level of `levels` after a proven one gets this many times the longest proven
+level's time: t25_s2's levels took 2.4-2.7 times as long a quarter and a half percent
+higher, 8.8 times a whole percent higher (`docs/benchmarks.md`)."""
+
+LEVEL_FLOOR = 1.0
+"""The least time (s) of a level of `levels` after a proven one."""
 
 
 @dataclass(frozen=True)
@@ -170,19 +179,23 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
     fixed and cut by `Fixing`. The level starts `FIXING_STEP` (relative) above the
     duals' bound L and doubles its distance to L while CP-SAT proves it has no plan, up
     to ``best``, the value of a known plan (``hint``, hinted at that level): a proof
-    there makes it the optimum. A level with a plan, proven or cut short by
-    ``deadline`` (`time.monotonic`), is the last, and so is one proven empty in more
-    than the time left: the next bars fewer pairs and takes longer (t25_s2's levels
-    from the second on took 3, 28 and 108 s; one cut short proves little, and its time
-    is the makespan caps'). The fewer plans a level keeps, the
-    more pairs it bars, so the low levels are proven fast where L is close to the
-    optimum. Nothing is solved if the first level bars fewer than ``min_barred`` of
-    the (task, UAV) pairs: there CP-SAT rarely proves a level (`docs/benchmarks.md`)."""
+    there makes it the optimum. The fewer plans a level keeps, the more pairs it bars,
+    so the low levels are proven fast where L is close to the optimum; the higher ones
+    take ever longer (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s). So after a
+    proven level the next gets `LEVEL_GROWTH` times the longest proven one's time: cut
+    short there, its level is halved towards the last proven one, down to steps of
+    `FIXING_STEP`. A level with a plan, or cut short by ``deadline``
+    (`time.monotonic`), is the last, and so is one proven empty in more than the time
+    left. Nothing is solved if the first level bars fewer than ``min_barred`` of the
+    (task, UAV) pairs: there CP-SAT rarely proves a level (`docs/benchmarks.md`)."""
     def left() -> float:
         return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
 
+    scale = abs(duals.bound) or max(best - duals.bound, 1e-9)
+    top = (best - duals.bound) / scale  # the step of the level at the best plan
+
     def level(step: float) -> float:
-        return min(best, duals.bound + step * abs(duals.bound))
+        return min(best, duals.bound + step * scale)
 
     began = time.monotonic()
     pairs = len(solver.mission.x)
@@ -195,16 +208,19 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
 
     through = through_bounds(columns, duals, time.monotonic() + FIX_SHARE * left(),
                              give_up=hopeless if min_barred > 0 else None)
-    step = FIXING_STEP
+    proven, cut, step = 0.0, math.inf, FIXING_STEP  # steps proven empty and cut short
+    longest = 0.0  # the longest proven level's seconds
     while left() > 0:
         most = level(step)
         fixing = fix(solver.mission, duals, through, most)
         if step == FIXING_STEP and len(fixing.barred) < min_barred * pairs:
             return
+        cap = math.inf if proven == 0 else max(LEVEL_FLOOR, LEVEL_GROWTH * longest)
+        limit = min(cap, left())
         result = solver.solve((duals.name,), restriction=fixing,
                               hint=hint if most >= best else None,
                               complete_hint=most >= best, workers=workers,
-                              time_limit=None if deadline is None else max(0.01, left()))
+                              time_limit=None if math.isinf(limit) else max(0.01, limit))
         # a plan above the level is above its bound too: the bound holds for every plan,
         # as L does (a level cut short at once may prove less)
         if result.status == Status.INFEASIBLE:
@@ -214,6 +230,17 @@ def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
                                          else result.bound))
         yield Level(most, bound, result, len(fixing.barred), time.monotonic() - began)
         began = time.monotonic()
-        if result.status != Status.INFEASIBLE or most >= best or left() < result.seconds:
+        if result.status == Status.INFEASIBLE:
+            if most >= best or left() < result.seconds:
+                return
+            proven, longest = step, max(longest, result.seconds)
+        elif result.plan is None and cap < left():
+            cut = min(step, top)
+        else:
             return
-        step *= 2
+        if math.isinf(cut):
+            step = min(top, 2 * proven)
+        elif cut - proven > 1.5 * FIXING_STEP:  # halves down to steps of FIXING_STEP
+            step = (proven + cut) / 2
+        else:
+            return

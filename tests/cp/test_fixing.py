@@ -219,6 +219,38 @@ def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved,
         assert len(reached) == solved
 
 
+def test_a_level_cut_short_by_its_share_is_halved_towards_the_last_proven(monkeypatch):
+    """Here CP-SAT (a stub) proves every level up to 1.6 % above L empty in 1 s and runs
+    out of time above it. The levels double (0.25, 0.5, 1 %); 2 % gets `LEVEL_GROWTH`
+    times the longest proven level's time and is cut short; then the ladder halves
+    towards the last proven level (1.5 % proven, 1.75 % cut short) and stops one
+    `FIXING_STEP` from it: the bound is 1.5 % above L."""
+    import time
+
+    from mpp.cp.fixing import LEVEL_GROWTH
+
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    name = "distance_nm"
+    empty_up_to = duals.bound * 1.016
+    limits = []
+
+    def solve(*args, restriction, time_limit=None, **kwargs):
+        limits.append(time_limit)
+        status = Status.INFEASIBLE if restriction.most <= empty_up_to else Status.UNKNOWN
+        return Result(status, (name,), None, None, None, None, None, 1.0)
+
+    monkeypatch.setattr(solver, "solve", solve)
+    reached = list(levels(solver, relaxations.columns, duals, duals.bound * 1.1,
+                          deadline=time.monotonic() + 600.0))
+    steps = [round(100 * (level.most / duals.bound - 1), 6) for level in reached]
+    assert steps == [0.25, 0.5, 1.0, 2.0, 1.5, 1.75]
+    assert [level.result.status == Status.INFEASIBLE for level in reached] == [
+        True, True, True, False, True, False]
+    assert max(level.bound for level in reached) == pytest.approx(duals.bound * 1.015)
+    assert limits[3] == limits[5] == LEVEL_GROWTH * 1.0
+    assert limits[0] > 500  # the first level has only the deadline
+
+
 def test_optimize_keeps_the_relaxations_bound_when_no_level_is_reached(monkeypatch):
     """`_prove_by_fixing` whose levels yield nothing (the time ran out in the pairs'
     bounds) still reports the route relaxation's bound, which holds for every plan:
