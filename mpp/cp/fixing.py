@@ -55,13 +55,10 @@ FIXING_STEP = 0.0025
 """The first level of `levels` above the relaxation's bound (relative), and the least
 step between two of its levels."""
 
-LEVEL_GROWTH = 4.0
-"""A level of `levels` after a proven one gets this many times the longest proven
-level's time: t25_s2's levels took 2.4-2.7 times as long a quarter and a half percent
-higher, 8.8 times a whole percent higher (`docs/benchmarks.md`)."""
-
-LEVEL_FLOOR = 1.0
-"""The least time (s) of a level of `levels` after a proven one."""
+LEVEL_RATIO = 1.5
+"""How much farther above the bound each level of a `Ladder` lies than the last proven
+empty: t25_s2's levels took 2.4-3.3 times as long half as far again, 8.8 times twice as
+far (`docs/benchmarks.md`)."""
 
 
 @dataclass(frozen=True)
@@ -161,7 +158,7 @@ def barred(through: Mapping[tuple[int, int], float], threshold: Mapping[int, flo
 
 
 class Level(NamedTuple):
-    """One level of `levels`: CP-SAT's ``result`` over the plans of f at most ``most``
+    """One level of a `Ladder`: CP-SAT's ``result`` over the plans of f at most ``most``
     with the `Fixing` (``barred`` pairs of it) in ``seconds``, and what it proves,
     ``bound``: every plan has f >= bound."""
 
@@ -172,75 +169,99 @@ class Level(NamedTuple):
     seconds: float
 
 
+class Ladder:
+    """The fixing levels over one generation's ``duals``: CP-SAT minimises
+    ``duals.name`` over the plans of the mission at most a level, fixed and cut by
+    `Fixing`, up to ``best``, the value of a known plan (``hint``, hinted at that level):
+    a proof there makes it the optimum. The fewer plans a level keeps, the more pairs it
+    bars, so the low levels are proven fast where L is close to the optimum, and the
+    higher ones take ever longer (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s).
+    So the first level lies `FIXING_STEP` (relative) above the duals' bound L, and each
+    level proven empty is followed by one `LEVEL_RATIO` times as far above L; after a
+    level cut short, the next halves the way towards the last proven one, down to steps
+    of `FIXING_STEP`. `climb` solves them until a deadline, and a later call goes on
+    where the last stopped. Nothing is solved if the first level bars fewer than
+    ``min_barred`` of the (task, UAV) pairs: there CP-SAT rarely proves a level
+    (`docs/benchmarks.md`)."""
+
+    def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
+                 best: float, hint: Plan | None = None, workers: int | None = None,
+                 min_barred: float = 0.0) -> None:
+        self.solver, self.columns, self.duals = solver, columns, duals
+        self.best, self.hint, self.workers, self.min_barred = best, hint, workers, min_barred
+        self.scale = abs(duals.bound) or max(best - duals.bound, 1e-9)
+        self.top = (best - duals.bound) / self.scale
+        """The step of the level at ``best``."""
+        self.through: dict[tuple[int, int], float] | None = None
+        self.proven, self.cut, self.step = 0.0, math.inf, min(FIXING_STEP, self.top)
+        """The highest step proven empty, the least cut short, and the next."""
+        self.over = False
+        """Whether the ladder has ended: the optimum is proven, a level has a plan or
+        the first bars too few pairs."""
+
+    def level(self, step: float) -> float:
+        """The objective's value ``step`` (relative) above L, at most ``best``."""
+        return min(self.best, self.duals.bound + step * self.scale)
+
+    def climb(self, deadline: float | None = None) -> Iterator[Level]:
+        """The levels solved until ``deadline`` (`time.monotonic`): one cut short by it
+        or proven empty in more than the time left is the last of this call."""
+        def left() -> float:
+            return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
+
+        began = time.monotonic()
+        mission = self.solver.mission
+        pairs = len(mission.x)
+        if self.through is None:
+            first = thresholds(mission, self.duals, self.level(self.step))
+
+            def hopeless(found: Mapping[tuple[int, int], float]) -> bool:
+                """Whether so many pairs are open at the first level that it cannot
+                bar ``min_barred`` of them: it will not be solved, the other bounds
+                are not needed."""
+                return len(found) - len(barred(found, first)) > (1 - self.min_barred) * pairs
+
+            self.through = through_bounds(
+                self.columns, self.duals, time.monotonic() + FIX_SHARE * left(),
+                give_up=hopeless if self.min_barred > 0 else None)
+        while not self.over and left() > 0:
+            most = self.level(self.step)
+            fixing = fix(mission, self.duals, self.through, most)
+            if self.proven == 0 and len(fixing.barred) < self.min_barred * pairs:
+                self.over = True
+                return
+            result = self.solver.solve(
+                (self.duals.name,), restriction=fixing,
+                hint=self.hint if most >= self.best else None, complete_hint=most >= self.best,
+                workers=self.workers, time_limit=None if deadline is None else max(0.01, left()))
+            # a plan above the level is above its bound too: the bound holds for every
+            # plan, as L does (a level cut short at once may prove less)
+            if result.status == Status.INFEASIBLE:
+                bound = most
+            else:
+                bound = max(self.duals.bound, min(most, -math.inf if result.bound is None
+                                                  else result.bound))
+            yield Level(most, bound, result, len(fixing.barred), time.monotonic() - began)
+            began = time.monotonic()
+            if result.status == Status.INFEASIBLE:
+                self.proven = self.step
+                self.over = most >= self.best
+            elif result.plan is None:
+                self.cut = self.step
+            else:
+                self.over = True
+            if math.isinf(self.cut):
+                self.step = min(self.top, LEVEL_RATIO * self.proven)
+            elif self.cut - self.proven > 1.5 * FIXING_STEP:  # halves to steps of FIXING_STEP
+                self.step = (self.proven + self.cut) / 2
+            else:
+                self.over = True
+            if result.status != Status.INFEASIBLE or left() < result.seconds:
+                return
+
+
 def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,
            hint: Plan | None = None, deadline: float | None = None,
            workers: int | None = None, min_barred: float = 0.0) -> Iterator[Level]:
-    """CP-SAT minimises ``duals.name`` over the plans of the mission at most a level,
-    fixed and cut by `Fixing`. The level starts `FIXING_STEP` (relative) above the
-    duals' bound L and doubles its distance to L while CP-SAT proves it has no plan, up
-    to ``best``, the value of a known plan (``hint``, hinted at that level): a proof
-    there makes it the optimum. The fewer plans a level keeps, the more pairs it bars,
-    so the low levels are proven fast where L is close to the optimum; the higher ones
-    take ever longer (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s). So after a
-    proven level the next gets `LEVEL_GROWTH` times the longest proven one's time: cut
-    short there, its level is halved towards the last proven one, down to steps of
-    `FIXING_STEP`. A level with a plan, or cut short by ``deadline``
-    (`time.monotonic`), is the last, and so is one proven empty in more than the time
-    left. Nothing is solved if the first level bars fewer than ``min_barred`` of the
-    (task, UAV) pairs: there CP-SAT rarely proves a level (`docs/benchmarks.md`)."""
-    def left() -> float:
-        return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
-
-    scale = abs(duals.bound) or max(best - duals.bound, 1e-9)
-    top = (best - duals.bound) / scale  # the step of the level at the best plan
-
-    def level(step: float) -> float:
-        return min(best, duals.bound + step * scale)
-
-    began = time.monotonic()
-    pairs = len(solver.mission.x)
-    first = thresholds(solver.mission, duals, level(FIXING_STEP))
-
-    def hopeless(found: Mapping[tuple[int, int], float]) -> bool:
-        """Whether so many pairs are open at the first level that it cannot bar
-        ``min_barred`` of them: it will not be solved, the other bounds are not needed."""
-        return len(found) - len(barred(found, first)) > (1 - min_barred) * pairs
-
-    through = through_bounds(columns, duals, time.monotonic() + FIX_SHARE * left(),
-                             give_up=hopeless if min_barred > 0 else None)
-    proven, cut, step = 0.0, math.inf, FIXING_STEP  # steps proven empty and cut short
-    longest = 0.0  # the longest proven level's seconds
-    while left() > 0:
-        most = level(step)
-        fixing = fix(solver.mission, duals, through, most)
-        if step == FIXING_STEP and len(fixing.barred) < min_barred * pairs:
-            return
-        cap = math.inf if proven == 0 else max(LEVEL_FLOOR, LEVEL_GROWTH * longest)
-        limit = min(cap, left())
-        result = solver.solve((duals.name,), restriction=fixing,
-                              hint=hint if most >= best else None,
-                              complete_hint=most >= best, workers=workers,
-                              time_limit=None if math.isinf(limit) else max(0.01, limit))
-        # a plan above the level is above its bound too: the bound holds for every plan,
-        # as L does (a level cut short at once may prove less)
-        if result.status == Status.INFEASIBLE:
-            bound = most
-        else:
-            bound = max(duals.bound, min(most, -math.inf if result.bound is None
-                                         else result.bound))
-        yield Level(most, bound, result, len(fixing.barred), time.monotonic() - began)
-        began = time.monotonic()
-        if result.status == Status.INFEASIBLE:
-            if most >= best or left() < result.seconds:
-                return
-            proven, longest = step, max(longest, result.seconds)
-        elif result.plan is None and cap < left():
-            cut = min(step, top)
-        else:
-            return
-        if math.isinf(cut):
-            step = min(top, 2 * proven)
-        elif cut - proven > 1.5 * FIXING_STEP:  # halves down to steps of FIXING_STEP
-            step = (proven + cut) / 2
-        else:
-            return
+    """The levels of a `Ladder` climbed until ``deadline`` (`time.monotonic`)."""
+    return Ladder(solver, columns, duals, best, hint, workers, min_barred).climb(deadline)

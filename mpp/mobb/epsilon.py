@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Relaxations
 from mpp.cp.covers import route_plan
-from mpp.cp.fixing import levels
+from mpp.cp.fixing import Ladder
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
@@ -292,7 +292,8 @@ class _Search:
         then, for (summed, makespan) fronts, add the route relaxation's statements
         under makespan caps (`lift_by_makespan`); until ``deadline``. The levels get
         `FIXING_SHARE` of the time, or all of it where makespan caps follow but the
-        certified gap is at the ideal f1, which they cannot lower (`_gap_at_ideal`)."""
+        certified gap is at the ideal f1, which they cannot lower (`_gap_at_ideal`);
+        where it is there after the caps, the levels go on with the time they left."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
@@ -305,26 +306,37 @@ class _Search:
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
         capped = self.objectives[0] in SUMMED and self.objectives[1:] == ("makespan_h",)
+        ladder = None
         if self.objectives[0] in SUMMED and not _attained(self.known(), self.ideal[0]):
             share = 1.0 if capped and self._gap_at_ideal() else FIXING_SHARE
+            self._log_gap(f"the levels get {'all' if share == 1.0 else f'{share:.0%}'} of "
+                          "the time left")
             stop = None if deadline is None else time.monotonic() + share * _left(deadline)
-            self.lift_by_fixing(relaxations, stop)
+            ladder = self.ladder(relaxations)
+            if ladder is not None:
+                self.lift_by_fixing(ladder, stop)
         if capped:
             self.lift_by_makespan(relaxations, deadline)
+            if (ladder is not None and not ladder.over and not self.budget_spent()
+                    and _left(deadline) > 0 and self._gap_at_ideal()):
+                self._log_gap("the levels go on with the time left")
+                self.lift_by_fixing(ladder, deadline)
 
     def _gap_at_ideal(self) -> bool:
         """Whether the certified gap of the points known is the least f1's excess over
         the ideal f1 (`first_excess`): only the levels, or a plan of less f1, lower it,
-        not the makespan caps. The answer is logged as a progress line."""
+        not the makespan caps."""
         known = self.known()
         gap = certified_gap(known, self.lower_bound_set().corners)
-        floor = first_excess(known, self.ideal[0])
-        at_ideal = gap is not None and gap <= floor + 1e-9
-        log.info("fixing: certified gap %s, %.4g %% at the ideal %s: the levels get %s the "
-                 "time left", "unbounded" if gap is None else f"{100 * gap:.4g} %",
-                 100 * floor, self.objectives[0],
-                 "all of" if at_ideal else f"{FIXING_SHARE:.0%} of")
-        return at_ideal
+        return gap is not None and gap <= first_excess(known, self.ideal[0]) + 1e-9
+
+    def _log_gap(self, what: str) -> None:
+        """Log the certified gap, its floor at the ideal f1 and ``what`` follows."""
+        known = self.known()
+        gap = certified_gap(known, self.lower_bound_set().corners)
+        log.info("fixing: certified gap %s, %.4g %% at the ideal %s: %s",
+                 "unbounded" if gap is None else f"{100 * gap:.4g} %",
+                 100 * first_excess(known, self.ideal[0]), self.objectives[0], what)
 
     def fly_routes(self, relaxations: Relaxations, bounds: dict[str, int],
                    deadline: float | None) -> tuple[float, ...] | None:
@@ -347,22 +359,28 @@ class _Search:
             return None
         return tuple(result.objectives[n] for n in self.objectives)
 
-    def lift_by_fixing(self, relaxations: Relaxations, deadline: float | None) -> None:
-        """Raise the ideal f1 by CP-SAT over the plans of f1 at most rising levels, with
-        the pairs that the route relaxation's duals bar from them fixed and its
-        Lagrangian cuts (`mpp.cp.fixing.levels`), up to the best point known: where the
-        relaxation's bound is within a few percent of the optimum this proves it or
-        lifts the bound above the relaxation's, which the sweep's solves cannot at 18
-        tasks and more. Plans found join the points; each level counts as a sub-solve
-        of the budget."""
+    def ladder(self, relaxations: Relaxations) -> Ladder | None:
+        """The fixing levels (`mpp.cp.fixing.Ladder`) of the route relaxation's duals over
+        every plan, up to the best point known, or None if there are no duals, points or
+        sub-solves left."""
         first = self.objectives[0]
         duals = relaxations.columns.duals.get((first, None))
         known = [point[0] for point in self.known()]
         if duals is None or not known or self.budget_spent():
-            return
+            return None
         hint, _ = self._hint(first, {})
-        for level in levels(self.solver, relaxations.columns, duals, min(known), hint,
-                            deadline, self.workers, FIXING_MIN_BARRED):
+        return Ladder(self.solver, relaxations.columns, duals, min(known), hint,
+                      self.workers, FIXING_MIN_BARRED)
+
+    def lift_by_fixing(self, ladder: Ladder, deadline: float | None) -> None:
+        """Raise the ideal f1 by CP-SAT over the plans of f1 at most rising levels, with
+        the pairs that the route relaxation's duals bar from them fixed and its
+        Lagrangian cuts (`ladder`), until ``deadline``: where the relaxation's bound is
+        within a few percent of the optimum this proves it or lifts the bound above the
+        relaxation's, which the sweep's solves cannot at 18 tasks and more. Plans found
+        join the points; each level counts as a sub-solve of the budget."""
+        first = self.objectives[0]
+        for level in ladder.climb(deadline):
             self.subsolves += 1
             status = level.result.status
             log.info("fixing: %s >= %.6g over every plan (level %.6g: %s; %d of %d pairs "

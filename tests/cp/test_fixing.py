@@ -213,42 +213,44 @@ def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved,
     reached = list(levels(solver, relaxations.columns, duals, best,
                           deadline=time.monotonic() + 600.0))
     assert all(level.result.status == Status.INFEASIBLE for level in reached)
-    if solved is None:  # 0.25 %, 0.5 %, ... doubling up to the best plan's 10 %
+    if solved is None:  # 0.25 %, 0.375 %, ... up to the best plan's 10 %
         assert len(reached) > 1 and reached[-1].most == best
     else:
         assert len(reached) == solved
 
 
-def test_a_level_cut_short_by_its_share_is_halved_towards_the_last_proven(monkeypatch):
-    """Here CP-SAT (a stub) proves every level up to 1.6 % above L empty in 1 s and runs
-    out of time above it. The levels double (0.25, 0.5, 1 %); 2 % gets `LEVEL_GROWTH`
-    times the longest proven level's time and is cut short; then the ladder halves
-    towards the last proven level (1.5 % proven, 1.75 % cut short) and stops one
-    `FIXING_STEP` from it: the bound is 1.5 % above L."""
-    import time
-
-    from mpp.cp.fixing import LEVEL_GROWTH
+def test_a_ladder_cut_short_goes_on_halfway_to_the_last_level_proven(monkeypatch):
+    """Here CP-SAT (a stub) proves every level up to 1.6 % above L empty and is cut short
+    above it. The first climb goes 0.25 % above L and on, each level `LEVEL_RATIO` times
+    as far, up to the first level above 1.6 %, and stops there. The next climb halves the
+    way between that level and the last proven (1.58 %, proven) and ends the ladder: the
+    next step would be less than `FIXING_STEP`. A third climb solves nothing."""
+    from mpp.cp.fixing import FIXING_STEP, LEVEL_RATIO, Ladder
 
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
     name = "distance_nm"
     empty_up_to = duals.bound * 1.016
-    limits = []
 
-    def solve(*args, restriction, time_limit=None, **kwargs):
-        limits.append(time_limit)
+    def solve(*args, restriction, **kwargs):
         status = Status.INFEASIBLE if restriction.most <= empty_up_to else Status.UNKNOWN
         return Result(status, (name,), None, None, None, None, None, 1.0)
 
     monkeypatch.setattr(solver, "solve", solve)
-    reached = list(levels(solver, relaxations.columns, duals, duals.bound * 1.1,
-                          deadline=time.monotonic() + 600.0))
-    steps = [round(100 * (level.most / duals.bound - 1), 6) for level in reached]
-    assert steps == [0.25, 0.5, 1.0, 2.0, 1.5, 1.75]
-    assert [level.result.status == Status.INFEASIBLE for level in reached] == [
-        True, True, True, False, True, False]
-    assert max(level.bound for level in reached) == pytest.approx(duals.bound * 1.015)
-    assert limits[3] == limits[5] == LEVEL_GROWTH * 1.0
-    assert limits[0] > 500  # the first level has only the deadline
+    ladder = Ladder(solver, relaxations.columns, duals, duals.bound * 1.1)
+
+    def steps(levels):
+        return [level.most / duals.bound - 1 for level in levels]
+
+    climbed = list(ladder.climb())
+    expected = [FIXING_STEP * LEVEL_RATIO ** k for k in range(6)]
+    assert steps(climbed) == pytest.approx(expected)
+    assert [level.result.status for level in climbed] == [Status.INFEASIBLE] * 5 + [
+        Status.UNKNOWN]
+    assert not ladder.over
+    resumed = list(ladder.climb())
+    assert steps(resumed) == pytest.approx([(expected[4] + expected[5]) / 2])
+    assert resumed[0].bound == pytest.approx(duals.bound * (1 + (expected[4] + expected[5]) / 2))
+    assert ladder.over and list(ladder.climb()) == []
 
 
 def test_optimize_keeps_the_relaxations_bound_when_no_level_is_reached(monkeypatch):

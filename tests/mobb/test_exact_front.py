@@ -282,7 +282,7 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
     assert lifted < optimum * (1 - 1e-3)  # what the relaxation alone leaves open
     search.ideal[0] = lifted
     monkeypatch.setattr(epsilon, "FIXING_MIN_BARRED", min_barred)
-    search.lift_by_fixing(relaxations, None)
+    search.lift_by_fixing(search.ladder(relaxations), None)
     if min_barred == 1.0:
         assert (search.ideal[0], search.found, search.subsolves) == (lifted, {}, 0)
         return
