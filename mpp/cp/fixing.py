@@ -152,9 +152,11 @@ def thresholds(mission: MissionModel, duals: Duals, most: float) -> dict[int, fl
 
 def barred(through: Mapping[tuple[int, int], float], threshold: Mapping[int, float]
            ) -> frozenset[tuple[int, int]]:
-    """The pairs of ``through`` whose routes all exceed their UAV's ``threshold``."""
+    """The pairs of ``through`` whose routes all exceed their UAV's ``threshold``, or
+    that no route flies (an infinite bound)."""
     return frozenset(pair for pair, least in through.items()
-                     if least > threshold[pair[1]] + 1e-6 * (1 + abs(least)))
+                     if least == math.inf
+                     or least > threshold[pair[1]] + 1e-6 * (1 + abs(least)))
 
 
 class Level(NamedTuple):

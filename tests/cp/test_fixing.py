@@ -5,6 +5,7 @@ force's optimum and nothing below it."""
 
 from __future__ import annotations
 
+import math
 import random
 
 import pytest
@@ -139,6 +140,17 @@ def test_a_bound_below_the_relaxation_bars_every_pair(name):
     fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), duals.bound - 1.0)
     assert fixing.barred == frozenset(mission.x)
     assert solver.solve(("distance_nm",), restriction=fixing).status == Status.INFEASIBLE
+
+
+def test_a_pair_no_route_flies_is_barred_at_every_level():
+    """A pair whose routes' bound is infinite (the UAV has no route through the task) is
+    barred whatever the threshold; a finite bound only above its UAV's threshold (t25_s2
+    had five such pairs left open at every level)."""
+    from mpp.cp.fixing import barred
+
+    through = {(0, 0): math.inf, (1, 0): 5.0, (2, 1): 5.0, (3, 1): math.inf}
+    assert barred(through, {0: 10.0, 1: 1.0}) == {(0, 0), (2, 1), (3, 1)}
+    assert barred(through, {0: math.inf, 1: math.inf}) == {(0, 0), (3, 1)}
 
 
 @pytest.mark.parametrize("seed", SEEDS[:3])
