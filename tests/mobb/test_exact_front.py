@@ -292,6 +292,45 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
         optimum, rel=1e-6)
 
 
+@pytest.mark.parametrize("at_ideal", [False, True])
+def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
+        at_ideal, monkeypatch):
+    """`_Search.relax` climbs the fixing ladder before the makespan caps, for its share
+    of the time; after them it climbs on, until the relaxations' deadline, exactly where
+    the certified gap is then at the ideal f1 (which the caps cannot lower) and the
+    ladder has not ended. The ladder is a recording stand-in; the mission is one whose
+    relaxation stays below its distance optimum."""
+    import random
+    import time
+
+    from random_missions import brute, small_mission
+
+    climbs = []
+
+    class Ladder:
+        over = False
+
+        def __init__(self, *args):
+            pass
+
+        def climb(self, deadline):
+            climbs.append(deadline)
+            return iter(())
+
+    _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
+    found = brute(instance, decision_sets)
+    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+                             hints=[found.plans["makespan_h"]])
+    monkeypatch.setattr(epsilon, "Ladder", Ladder)
+    monkeypatch.setattr(epsilon._Search, "_gap_at_ideal", lambda self: at_ideal)
+    deadline = time.monotonic() + 600.0
+    search.relax(deadline)
+    if at_ideal:  # all the time left before the caps, and what they left after them
+        assert len(climbs) == 2 and climbs[1] == deadline
+    else:  # half the time left before the caps, and nothing after them
+        assert len(climbs) == 1 and climbs[0] < deadline
+
+
 def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monkeypatch):
     """With a time limit, the first sub-solve may take `FIRST_SOLVE_SHARE` of it, and an
     extreme after a sweep cut that early only `EXTREME_SHARE`: the rest goes to the
