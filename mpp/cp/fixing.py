@@ -33,7 +33,7 @@ import math
 import time
 from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 from ortools.sat.python import cp_model
@@ -42,6 +42,7 @@ from mpp.cp.columns import PRICING_THREADS, ColumnGeneration, Duals
 from mpp.cp.model import MissionModel
 from mpp.cp.solve import Result, Solver, Status
 from mpp.cp.symmetry import interchangeable
+from mpp.cp.task_sets import TaskSets, task_sets
 from mpp.model import Plan
 
 FIX_EFFORT = 0.5
@@ -71,6 +72,8 @@ class Fixing:
     most: float
     barred: frozenset[tuple[int, int]]
     flying: frozenset[int]
+    sets: Mapping[int, TaskSets] = field(default_factory=dict)
+    """The UAVs whose sets of tasks are listed (`mpp.cp.task_sets`): each flies one."""
 
     def apply(self, mission: MissionModel, model: cp_model.CpModel) -> None:
         """Add the bound on the objective, the fixings and the cuts to ``model`` (a
@@ -89,6 +92,16 @@ class Fixing:
                       >= sum(math.floor(self.duals.tasks[t] / unit) * x for t, x in tasks
                              if self.duals.tasks[t] > 0)
                       + (math.floor(least / unit) - 1) * mission.fly[u])
+        for u, sets in self.sets.items():
+            pick = [model.new_bool_var("") for _ in sets]
+            model.add_exactly_one(pick)
+            for (t, w), x in mission.x.items():
+                if w == u:
+                    model.add(x == sum(z for z, (flown, _) in zip(pick, sets, strict=True)
+                                       if t in flown))
+            model.add(mission.uav_objective[name][u]
+                      >= sum((math.floor(cost / unit) - 1) * z
+                             for z, (flown, cost) in zip(pick, sets, strict=True) if flown))
 
 
 def through_bounds(columns: ColumnGeneration, duals: Duals, deadline: float = math.inf,
@@ -121,13 +134,23 @@ def through_bounds(columns: ColumnGeneration, duals: Duals, deadline: float = ma
 
 
 def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], float],
-        most: float) -> Fixing:
+        most: float, columns: ColumnGeneration | None = None) -> Fixing:
     """The `Fixing` of the plans with ``duals.name`` at most ``most``, from the pairs'
-    ``through`` bounds (`through_bounds`; a pair without one stays open)."""
+    ``through`` bounds (`through_bounds`; a pair without one stays open), with each
+    priced UAV's sets of tasks where ``columns`` (their route relaxation) are given and
+    the UAV has few enough (`mpp.cp.task_sets`)."""
     m, twins = _floors(mission, duals)
     delta = most - duals.bound
     flying = frozenset(u for u in m if -m[u] > delta and u not in twins)
-    return Fixing(duals, most, barred(through, thresholds(mission, duals, most)), flying)
+    threshold = thresholds(mission, duals, most)
+    bars = barred(through, threshold)
+    sets: dict[int, TaskSets] = {}
+    for u in () if columns is None else m:
+        listed = task_sets(columns, duals.name, u, duals.tasks, threshold[u],
+                           {t for t, w in bars if w == u}, u not in flying)
+        if listed is not None:
+            sets[u] = listed
+    return Fixing(duals, most, bars, flying, sets)
 
 
 def _floors(mission: MissionModel, duals: Duals
@@ -228,7 +251,7 @@ class Ladder:
                 give_up=hopeless if self.min_barred > 0 else None)
         while not self.over and left() > 0:
             most = self.level(self.step)
-            fixing = fix(mission, self.duals, self.through, most)
+            fixing = fix(mission, self.duals, self.through, most, self.columns)
             if self.proven == 0 and len(fixing.barred) < self.min_barred * pairs:
                 self.over = True
                 return

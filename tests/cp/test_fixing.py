@@ -59,8 +59,10 @@ def _plans(instance, decision_sets, name):
 def test_every_plan_within_the_bound_keeps_the_fixing(seed):
     """Every decision set of a random mission (NFZs, Allen and vehicle dependencies,
     multi-UAV maps, binding limits) whose least value is within 5 % of the optimum flies
-    no barred pair, flies every UAV the fixing makes fly, and each of its UAVs costs at
-    least its cut."""
+    no barred pair, flies every UAV the fixing makes fly, gives each UAV whose task sets
+    are listed one of them, at no less than its least cost, and each of its UAVs costs
+    at least its cut."""
+    listed = [0, 0]  # UAVs with sets listed, and checks of a plan's UAV against them
     instance, decision_sets, found = _feasible_mission(seed)
     solver = Solver(instance)
     mission = solver.mission
@@ -70,7 +72,9 @@ def test_every_plan_within_the_bound_keeps_the_fixing(seed):
         relaxations.bounds((name,))
         duals = relaxations.columns.duals[name, None]
         most = found.optima[name] * (1 + MARGIN)
-        fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), most)
+        fixing = fix(mission, duals, through_bounds(relaxations.columns, duals), most,
+                     relaxations.columns)
+        listed[0] += len(fixing.sets)
         for decision, verdict in _plans(instance, decision_sets, name):
             if verdict.objectives[name] > most:
                 continue
@@ -78,11 +82,19 @@ def test_every_plan_within_the_bound_keeps_the_fixing(seed):
             assert not flown & fixing.barred, (name, sorted(flown & fixing.barred))
             flying = {uav[u] for u in decision.sequences}
             assert fixing.flying <= flying, name
+            for u, sets in fixing.sets.items():
+                own = frozenset(t for t, w in flown if w == u)
+                least = dict(sets)
+                assert own in least, (name, u, sorted(own))
+                if own:
+                    value = getattr(verdict.timelines[instance.uavs[u].id], name)
+                    assert value >= least[own] - 1e-6 * max(1.0, value), (name, u)
+                listed[1] += 1
             for uid, line in verdict.timelines.items():
                 u = uav[uid]
                 cut = duals.least[u] + sum(duals.tasks[task[v.task]] for v in line.visits)
                 assert getattr(line, name) >= cut - 1e-6 * max(1.0, abs(cut)), (name, uid)
-
+    assert listed[0] > 0 and listed[1] > 0
 
 @pytest.mark.parametrize("seed", SEEDS[:5])
 def test_the_fixed_model_finds_the_optimum_and_nothing_below(seed):
