@@ -24,8 +24,9 @@ import numpy as np
 from mpp.cp.columns import ColumnGeneration, route_costs
 from mpp.cp.model import DEPOT
 
-MAX_OPEN = 14
-"""Open tasks a UAV may have at most for its sets to be listed (2^14 subsets)."""
+MAX_OPEN = 16
+"""Open tasks a UAV may have at most for its sets to be listed (2^16 subsets: 0.4 s for
+the ten UAVs of t25_s2 at 5 % above L)."""
 
 MAX_SETS = 4096
 """Sets a UAV may keep at most for them to be listed (one literal each in the model)."""
