@@ -207,12 +207,13 @@ class Ladder:
     of `FIXING_STEP`. `climb` solves them until a deadline, and a later call goes on
     where the last stopped. Nothing is solved if the first level bars fewer than
     ``min_barred`` of the (task, UAV) pairs: there CP-SAT rarely proves a level
-    (`docs/benchmarks.md`)."""
+    (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan cap, for the duals of a
+    generation under it) the levels are over the plans within them."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
-                 min_barred: float = 0.0) -> None:
-        self.solver, self.columns, self.duals = solver, columns, duals
+                 min_barred: float = 0.0, bounds: Mapping[str, int] | None = None) -> None:
+        self.solver, self.columns, self.duals, self.bounds = solver, columns, duals, bounds
         self.best, self.hint, self.workers, self.min_barred = best, hint, workers, min_barred
         self.scale = abs(duals.bound) or max(best - duals.bound, 1e-9)
         self.top = (best - duals.bound) / self.scale
@@ -256,7 +257,7 @@ class Ladder:
                 self.over = True
                 return
             result = self.solver.solve(
-                (self.duals.name,), restriction=fixing,
+                (self.duals.name,), self.bounds, restriction=fixing,
                 hint=self.hint if most >= self.best else None, complete_hint=most >= self.best,
                 workers=self.workers, time_limit=None if deadline is None else max(0.01, left()))
             # a plan above the level is above its bound too: the bound holds for every

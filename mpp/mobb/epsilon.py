@@ -41,7 +41,7 @@ from mpp.cp.solve import Result, Solver, Status, gap_limit
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
-from mpp.front import Front, nondominated
+from mpp.front import Front, excess, nondominated
 from mpp.mobb.region import (
     INF,
     LowerBoundSet,
@@ -321,6 +321,8 @@ class _Search:
                     and _left(deadline) > 0 and self._gap_at_ideal()):
                 self._log_gap("the levels go on with the time left")
                 self.lift_by_fixing(ladder, deadline)
+            elif not self._gap_at_ideal():
+                self.lift_capped_corner(relaxations, deadline)
 
     def _gap_at_ideal(self) -> bool:
         """Whether the certified gap of the points known is the least f1's excess over
@@ -382,17 +384,59 @@ class _Search:
         first = self.objectives[0]
         for level in ladder.climb(deadline):
             self.subsolves += 1
-            status = level.result.status
             log.info("fixing: %s >= %.6g over every plan (level %.6g: %s; %d of %d pairs "
                      "barred, %.1f s)", first, level.bound, level.most,
-                     "no plan" if status == Status.INFEASIBLE else
-                     "proven" if status == Status.OPTIMAL else "cut short",
-                     level.barred, len(self.solver.mission.x), level.seconds)
+                     _verdict(level.result.status), level.barred, len(self.solver.mission.x),
+                     level.seconds)
             self.ideal[0] = max(self.ideal[0], level.bound)
             if level.result.plan is not None:
                 self._keep(self.key(level.result), level.result)
             if self.budget_spent():
                 return
+
+    def lift_capped_corner(self, relaxations: Relaxations, deadline: float | None) -> None:
+        """Where the certified gap is set by a corner that a makespan cap's statement
+        left (its f1 that statement's bound), raise that bound by the fixing levels of
+        the generation under the cap, over the plans within it (`Ladder` with the cap
+        as a bound), until ``deadline``; then the next such corner, while the corner
+        moves. Each level's bound is a statement of its cap."""
+        first = self.objectives[0]
+        mm = self.solver.mission
+        tried: set[float] = set()
+        while _left(deadline) > 0 and not self.budget_spent():
+            known = self.known()
+            corners = self.lower_bound_set().corners
+            if not known or not corners:
+                return
+            worst = max(corners, key=lambda c: min(excess(p, c) for p in known))
+            caps = [cap for (_, cap), bound in self.statements
+                    if cap is not None and cap not in tried and cap >= worst[1]
+                    and math.isclose(bound, worst[0], rel_tol=1e-9)]
+            if not caps:
+                return
+            cap = min(caps)
+            tried.add(cap)
+            back_by = math.ceil(cap / mm.time_unit_h) + 1  # as `ColumnGeneration.bound`
+            duals = relaxations.columns.duals.get((first, back_by))
+            if duals is None:
+                continue
+            units = mm.to_units("makespan_h", cap) + mm.resolution_units("makespan_h")
+            best = min((p[0] for p in known if p[1] <= cap), default=math.inf)
+            hint, _ = self._hint(first, {"makespan_h": units})
+            self._log_gap(f"the levels under makespan_h <= {cap:.6g} get the time left")
+            ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
+                            self.workers, FIXING_MIN_BARRED, {"makespan_h": units})
+            for level in ladder.climb(deadline):
+                self.subsolves += 1
+                log.info("fixing: %s >= %.6g with makespan_h <= %.6g (level %.6g: %s; %d "
+                         "of %d pairs barred, %.1f s)", first, level.bound, cap, level.most,
+                         _verdict(level.result.status), level.barred, len(mm.x),
+                         level.seconds)
+                self.statements.append(((None, cap), level.bound))
+                if level.result.plan is not None:
+                    self._keep(self.key(level.result), level.result)
+                if self.budget_spent():
+                    return
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route
@@ -437,6 +481,12 @@ class _Search:
         for bounds, first in self.statements:
             lower.cut(bounds, first)
         return lower
+
+
+def _verdict(status: Status) -> str:
+    """How a fixing level ended, for its progress line."""
+    return ("no plan" if status == Status.INFEASIBLE else
+            "proven" if status == Status.OPTIMAL else "cut short")
 
 
 def _attained(points: Sequence[Sequence[float]], first: float, cap: float = math.inf

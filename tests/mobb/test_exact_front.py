@@ -331,6 +331,53 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
         assert len(climbs) == 1 and climbs[0] < deadline
 
 
+def test_a_corner_left_by_a_cap_is_lifted_by_the_levels_under_that_cap(monkeypatch):
+    """A front of one point (d, m) and a lower bound set of the ideal (0.95 d, 0.8 m) and
+    the statement "makespan <= m: distance >= 0.97 d": the worst corner, (0.97 d, 0.8 m),
+    is that statement's. `lift_capped_corner` climbs a ladder of the generation under
+    that cap (its duals, the cap as a CP bound), adds each level's bound as a statement
+    of the cap, and stops when no untried cap left the worst corner. The ladder is a
+    recording stand-in."""
+    import random
+    import time
+    from types import SimpleNamespace
+
+    from random_missions import brute, small_mission
+
+    from mpp.cp.fixing import Level
+    from mpp.cp.solve import Result, Status
+
+    _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
+    found = brute(instance, decision_sets)
+    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+                             hints=[found.plans["makespan_h"]])
+    (d, m), = search.known()
+    search.ideal = [0.95 * d, 0.8 * m]
+    search.statements = [((None, m), 0.97 * d)]
+    mm = search.solver.mission
+    duals = object()
+    back_by = math.ceil(m / mm.time_unit_h) + 1
+    relaxations = SimpleNamespace(columns=SimpleNamespace(duals={
+        ("distance_nm", back_by): duals, ("distance_nm", None): object()}))
+    built = []
+
+    class Ladder:
+        def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds):
+            built.append((given, best, bounds))
+
+        def climb(self, deadline):
+            result = Result(Status.INFEASIBLE, ("distance_nm",), None, None, None, None,
+                            None, 0.0)
+            yield Level(0.99 * d, 0.99 * d, result, 0, 0.0)
+
+    monkeypatch.setattr(epsilon, "Ladder", Ladder)
+    search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+    units = mm.to_units("makespan_h", m) + mm.resolution_units("makespan_h")
+    assert built == [(duals, d, {"makespan_h": units})]
+    assert search.statements[-1] == ((None, m), 0.99 * d)
+    assert min(c[0] for c in search.lower_bound_set().corners if c[1] < m) == 0.99 * d
+
+
 def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monkeypatch):
     """With a time limit, the first sub-solve may take `FIRST_SOLVE_SHARE` of it, and an
     extreme after a sweep cut that early only `EXTREME_SHARE`: the rest goes to the
