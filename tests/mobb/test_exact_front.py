@@ -298,7 +298,8 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
     """`_Search.relax` climbs the fixing ladder before the makespan caps, for its share
     of the time; after them it climbs on, until the relaxations' deadline, exactly where
     the certified gap is then at the ideal f1 (which the caps cannot lower) and the
-    ladder has not ended. The ladder is a recording stand-in; the mission is one whose
+    ladder has not ended; elsewhere the corners that caps left get that time
+    (`lift_capped_corner`). The ladder is a recording stand-in; the mission is one whose
     relaxation stays below its distance optimum."""
     import random
     import time
@@ -321,14 +322,17 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
     found = brute(instance, decision_sets)
     search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
                              hints=[found.plans["makespan_h"]])
+    capped = []
     monkeypatch.setattr(epsilon, "Ladder", Ladder)
     monkeypatch.setattr(epsilon._Search, "_gap_at_ideal", lambda self: at_ideal)
+    monkeypatch.setattr(epsilon._Search, "lift_capped_corner",
+                        lambda self, relaxations, deadline: capped.append(deadline))
     deadline = time.monotonic() + 600.0
     search.relax(deadline)
     if at_ideal:  # all the time left before the caps, and what they left after them
-        assert len(climbs) == 2 and climbs[1] == deadline
-    else:  # half the time left before the caps, and nothing after them
-        assert len(climbs) == 1 and climbs[0] < deadline
+        assert len(climbs) == 2 and climbs[1] == deadline and not capped
+    else:  # half the time left before the caps; after them, the capped corners' levels
+        assert len(climbs) == 1 and climbs[0] < deadline and capped == [deadline]
 
 
 def test_a_corner_left_by_a_cap_is_lifted_by_the_levels_under_that_cap(monkeypatch):
