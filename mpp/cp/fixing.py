@@ -56,6 +56,12 @@ FIXING_STEP = 0.0025
 """The first level of `levels` above the relaxation's bound (relative), and the least
 step between two of its levels."""
 
+MIN_SETTLED = 2 / 3
+"""A `Ladder` whose first level bars too few pairs is still climbed where it settles
+this share of them (`settled`): t18_s1's first level, with 30 of 88 pairs barred and
+every UAV's task sets, is proven in 2.4 s and the next (at its best plan) in 12.4 s;
+t25_s1's, with 45 of 180 barred and five UAVs' sets (about 40 % settled), not in 60 s."""
+
 LEVEL_RATIO = 1.5
 """How much farther above the bound each level of a `Ladder` lies than the last proven
 empty: t25_s2's levels took 2.4-3.3 times as long half as far again, 8.8 times twice as
@@ -153,6 +159,12 @@ def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], f
     return Fixing(duals, most, bars, flying, sets)
 
 
+def settled(mission: MissionModel, fixing: Fixing) -> int:
+    """The (task, UAV) pairs that ``fixing`` bars or that lie on a UAV whose task sets it
+    lists."""
+    return sum(1 for pair in mission.x if pair in fixing.barred or pair[1] in fixing.sets)
+
+
 def _floors(mission: MissionModel, duals: Duals
             ) -> tuple[dict[int, float], dict[int, tuple[int, ...]]]:
     """m_u = min(0, least_u + charge_u) of each priced UAV, and the interchangeable
@@ -206,9 +218,10 @@ class Ladder:
     level cut short, the next halves the way towards the last proven one, down to steps
     of `FIXING_STEP`. `climb` solves them until a deadline, and a later call goes on
     where the last stopped. Nothing is solved if the first level bars fewer than
-    ``min_barred`` of the (task, UAV) pairs: there CP-SAT rarely proves a level
-    (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan cap, for the duals of a
-    generation under it) the levels are over the plans within them."""
+    ``min_barred`` of the (task, UAV) pairs and settles fewer than `MIN_SETTLED`:
+    there CP-SAT rarely proves a level (`docs/benchmarks.md`). With CP-unit ``bounds``
+    (a makespan cap, for the duals of a generation under it) the levels are over the
+    plans within them."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
@@ -253,7 +266,8 @@ class Ladder:
         while not self.over and left() > 0:
             most = self.level(self.step)
             fixing = fix(mission, self.duals, self.through, most, self.columns)
-            if self.proven == 0 and len(fixing.barred) < self.min_barred * pairs:
+            if self.proven == 0 and len(fixing.barred) < self.min_barred * pairs and (
+                    settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True
                 return
             result = self.solver.solve(

@@ -198,13 +198,16 @@ def test_a_level_cut_short_before_any_bound_still_reports_the_relaxations(monkey
 
 
 @pytest.mark.parametrize("seed", SEEDS[:4])
-def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(seed):
+def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
+        seed, monkeypatch):
     """`levels` stops bounding pairs once the first level cannot bar ``min_barred`` of
-    them. It solves a first level exactly where the pairs' bounds, all of them, bar at
-    least that share there, at every share; and a bound it gives up on is one the
-    pairs' bounds need not give (`through_bounds` stops starting solves, and every
-    bound it gave is the full run's)."""
-    from mpp.cp.fixing import FIXING_STEP, barred, thresholds
+    them. Where it must settle more than every pair (`MIN_SETTLED` above 1), it solves a
+    first level exactly where the pairs' bounds, all of them, bar at least that share
+    there, at every share; where it settles every pair (here each UAV's task sets are
+    listed), always; and a bound it gives up on is one the pairs' bounds need not give
+    (`through_bounds` stops starting solves, and every bound it gave is the full run's)."""
+    import mpp.cp.fixing
+    from mpp.cp.fixing import FIXING_STEP, barred, fix, settled, thresholds
 
     found, solver, relaxations, duals = _distance_duals(seed)
     name = "distance_nm"
@@ -213,10 +216,16 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(se
     first = barred(through, thresholds(solver.mission, duals,
                                        duals.bound + FIXING_STEP * abs(duals.bound)))
     share = len(first) / len(solver.mission.x)
+    monkeypatch.setattr(mpp.cp.fixing, "MIN_SETTLED", 1.1)
     for min_barred in (share / 2, share, min(1.0, share + 0.01), 1.0):
         solved = list(levels(solver, relaxations.columns, duals, best,
                              min_barred=min_barred))
         assert bool(solved) == (len(first) >= min_barred * len(solver.mission.x)), min_barred
+    monkeypatch.setattr(mpp.cp.fixing, "MIN_SETTLED", 1.0)
+    level = duals.bound + FIXING_STEP * abs(duals.bound)
+    fixing = fix(solver.mission, duals, through, level, relaxations.columns)
+    assert settled(solver.mission, fixing) == len(solver.mission.x)
+    assert list(levels(solver, relaxations.columns, duals, best, min_barred=1.0))
     some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
     assert 0 < len(some) < len(through)
     assert all(some[pair] == through[pair] for pair in some)

@@ -270,6 +270,7 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
 
     from random_missions import brute, small_mission
 
+    import mpp.cp.fixing
     from mpp.cp.columns import Relaxations
 
     _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
@@ -282,6 +283,7 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
     assert lifted < optimum * (1 - 1e-3)  # what the relaxation alone leaves open
     search.ideal[0] = lifted
     monkeypatch.setattr(epsilon, "FIXING_MIN_BARRED", min_barred)
+    monkeypatch.setattr(mpp.cp.fixing, "MIN_SETTLED", 1.1)  # no share of settled pairs will do
     search.lift_by_fixing(search.ladder(relaxations), None)
     if min_barred == 1.0:
         assert (search.ideal[0], search.found, search.subsolves) == (lifted, {}, 0)
