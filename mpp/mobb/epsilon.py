@@ -395,11 +395,13 @@ class _Search:
                 return
 
     def lift_capped_corner(self, relaxations: Relaxations, deadline: float | None) -> None:
-        """Where the certified gap is set by a corner that a makespan cap's statement
-        left (its f1 that statement's bound), raise that bound by the fixing levels of
-        the generation under the cap, over the plans within it (`Ladder` with the cap
-        as a bound), until ``deadline``; then the next such corner, while the corner
-        moves. Each level's bound is a statement of its cap."""
+        """Where the certified gap is set by a corner within a makespan cap's statement
+        (its makespan at most the cap, its f1 at least the statement's bound: left by
+        that statement, or by the ideal point where the caps' bounds are below it),
+        raise that statement's bound by the fixing levels of the generation under the
+        least such cap, over the plans within it (`Ladder` with the cap as a bound),
+        until ``deadline``; then the next such corner, while the corner moves. Each
+        level's bound is a statement of its cap."""
         first = self.objectives[0]
         mm = self.solver.mission
         tried: set[float] = set()
@@ -411,7 +413,7 @@ class _Search:
             worst = max(corners, key=lambda c: min(excess(p, c) for p in known))
             caps = [cap for (_, cap), bound in self.statements
                     if cap is not None and cap not in tried and cap >= worst[1]
-                    and math.isclose(bound, worst[0], rel_tol=1e-9)]
+                    and bound <= worst[0] * (1 + 1e-9)]
             if not caps:
                 return
             cap = min(caps)

@@ -337,13 +337,16 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
         assert len(climbs) == 1 and climbs[0] < deadline and capped == [deadline]
 
 
-def test_a_corner_left_by_a_cap_is_lifted_by_the_levels_under_that_cap(monkeypatch):
-    """A front of one point (d, m) and a lower bound set of the ideal (0.95 d, 0.8 m) and
-    the statement "makespan <= m: distance >= 0.97 d": the worst corner, (0.97 d, 0.8 m),
-    is that statement's. `lift_capped_corner` climbs a ladder of the generation under
-    that cap (its duals, the cap as a CP bound), adds each level's bound as a statement
-    of the cap, and stops when no untried cap left the worst corner. The ladder is a
-    recording stand-in."""
+@pytest.mark.parametrize("ideal, stated", [(0.95, 0.97), (0.97, 0.9)])
+def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
+        ideal, stated, monkeypatch):
+    """A front of one point (d, m) and a lower bound set of the ideal (ideal d, 0.8 m) and
+    the statement "makespan <= m: distance >= stated d": the worst corner, (0.97 d,
+    0.8 m), lies within that statement's region, left by the statement (0.97 d stated)
+    or by the ideal (the statement below it). `lift_capped_corner` climbs a ladder of
+    the generation under that cap (its duals, the cap as a CP bound), adds each level's
+    bound as a statement of the cap, and stops when no untried cap holds the worst
+    corner. The ladder is a recording stand-in."""
     import random
     import time
     from types import SimpleNamespace
@@ -358,8 +361,10 @@ def test_a_corner_left_by_a_cap_is_lifted_by_the_levels_under_that_cap(monkeypat
     search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
                              hints=[found.plans["makespan_h"]])
     (d, m), = search.known()
-    search.ideal = [0.95 * d, 0.8 * m]
-    search.statements = [((None, m), 0.97 * d)]
+    search.ideal = [ideal * d, 0.8 * m]
+    search.statements = [((None, m), stated * d)]
+    assert search.lower_bound_set().corners == [(0.97 * d, 0.8 * m), (ideal * d, m)][
+        :1 + (stated > ideal)]
     mm = search.solver.mission
     duals = object()
     back_by = math.ceil(m / mm.time_unit_h) + 1
