@@ -400,7 +400,8 @@ class _Search:
         that statement, or by the ideal point where the caps' bounds are below it),
         raise that statement's bound by the fixing levels of the generation under the
         least such cap, over the plans within it (`Ladder` with the cap as a bound),
-        until ``deadline``; then the next such corner, while the corner moves. Each
+        until ``deadline``; then the next such corner, while the corner moves and a
+        ladder climbs (on t25_s3 each skipped ladder cost 7-37 s of pairs' bounds). Each
         level's bound is a statement of its cap."""
         first = self.objectives[0]
         mm = self.solver.mission
@@ -428,7 +429,9 @@ class _Search:
             self._log_gap(f"the levels under makespan_h <= {cap:.6g} get the time left")
             ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
                             self.workers, FIXING_MIN_BARRED, {"makespan_h": units})
+            climbed = False
             for level in ladder.climb(deadline):
+                climbed = True
                 self.subsolves += 1
                 log.info("fixing: %s >= %.6g with makespan_h <= %.6g (level %.6g: %s; %d "
                          "of %d pairs barred, %.1f s)", first, level.bound, cap, level.most,
@@ -439,6 +442,8 @@ class _Search:
                     self._keep(self.key(level.result), level.result)
                 if self.budget_spent():
                     return
+            if not climbed:  # too few pairs settled: the other caps' would be alike
+                return
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route

@@ -346,7 +346,7 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     or by the ideal (the statement below it). `lift_capped_corner` climbs a ladder of
     the generation under that cap (its duals, the cap as a CP bound), adds each level's
     bound as a statement of the cap, and stops when no untried cap holds the worst
-    corner. The ladder is a recording stand-in."""
+    corner, or when a ladder climbs no level. The ladder is a recording stand-in."""
     import random
     import time
     from types import SimpleNamespace
@@ -387,6 +387,14 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     assert built == [(duals, d, {"makespan_h": units})]
     assert search.statements[-1] == ((None, m), 0.99 * d)
     assert min(c[0] for c in search.lower_bound_set().corners if c[1] < m) == 0.99 * d
+    # a ladder that climbs nothing (its first level settles too few pairs) ends the lift:
+    # the next cap's would be alike
+    search.statements = [((None, m), stated * d), ((None, 1.5 * m), stated * d)]
+    relaxations.columns.duals[("distance_nm", math.ceil(1.5 * m / mm.time_unit_h) + 1)] = duals
+    built.clear()
+    monkeypatch.setattr(Ladder, "climb", lambda self, deadline: iter(()))
+    search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+    assert len(built) == 1
 
 
 def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monkeypatch):
