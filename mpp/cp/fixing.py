@@ -256,8 +256,8 @@ class Ladder:
 
             def hopeless(found: Mapping[tuple[int, int], float]) -> bool:
                 """Whether so many pairs are open at the first level that it cannot
-                bar ``min_barred`` of them: it will not be solved, the other bounds
-                are not needed."""
+                bar ``min_barred`` of them: the other bounds are not needed, as it is
+                solved only if its task sets settle enough pairs, with the bounds found."""
                 return len(found) - len(barred(found, first)) > (1 - self.min_barred) * pairs
 
             self.through = through_bounds(

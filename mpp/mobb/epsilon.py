@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Relaxations
 from mpp.cp.covers import route_plan
-from mpp.cp.fixing import Ladder
+from mpp.cp.fixing import Ladder, Level
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
@@ -381,18 +381,24 @@ class _Search:
         within a few percent of the optimum this proves it or lifts the bound above the
         relaxation's, which the sweep's solves cannot at 18 tasks and more. Plans found
         join the points; each level counts as a sub-solve of the budget."""
-        first = self.objectives[0]
         for level in ladder.climb(deadline):
-            self.subsolves += 1
-            log.info("fixing: %s >= %.6g over every plan (level %.6g: %s; %d of %d pairs "
-                     "barred, %.1f s)", first, level.bound, level.most,
-                     _verdict(level.result.status), level.barred, len(self.solver.mission.x),
-                     level.seconds)
+            self._take(level, "over every plan")
             self.ideal[0] = max(self.ideal[0], level.bound)
-            if level.result.plan is not None:
-                self._keep(self.key(level.result), level.result)
             if self.budget_spent():
                 return
+
+    def _take(self, level: Level, where: str) -> None:
+        """Count a fixing level as a sub-solve, log it (over the plans ``where``) and
+        keep its plan, if it has one."""
+        self.subsolves += 1
+        status = level.result.status
+        log.info("fixing: %s >= %.6g %s (level %.6g: %s; %d of %d pairs barred, %.1f s)",
+                 self.objectives[0], level.bound, where, level.most,
+                 "no plan" if status == Status.INFEASIBLE else
+                 "proven" if status == Status.OPTIMAL else "cut short",
+                 level.barred, len(self.solver.mission.x), level.seconds)
+        if level.result.plan is not None:
+            self._keep(self.key(level.result), level.result)
 
     def lift_capped_corner(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Where the certified gap is set by a corner within a makespan cap's statement
@@ -432,14 +438,8 @@ class _Search:
             climbed = False
             for level in ladder.climb(deadline):
                 climbed = True
-                self.subsolves += 1
-                log.info("fixing: %s >= %.6g with makespan_h <= %.6g (level %.6g: %s; %d "
-                         "of %d pairs barred, %.1f s)", first, level.bound, cap, level.most,
-                         _verdict(level.result.status), level.barred, len(mm.x),
-                         level.seconds)
+                self._take(level, f"with makespan_h <= {cap:.6g}")
                 self.statements.append(((None, cap), level.bound))
-                if level.result.plan is not None:
-                    self._keep(self.key(level.result), level.result)
                 if self.budget_spent():
                     return
             if not climbed:  # too few pairs settled: the other caps' would be alike
@@ -488,12 +488,6 @@ class _Search:
         for bounds, first in self.statements:
             lower.cut(bounds, first)
         return lower
-
-
-def _verdict(status: Status) -> str:
-    """How a fixing level ended, for its progress line."""
-    return ("no plan" if status == Status.INFEASIBLE else
-            "proven" if status == Status.OPTIMAL else "cut short")
 
 
 def _attained(points: Sequence[Sequence[float]], first: float, cap: float = math.inf

@@ -98,8 +98,9 @@ def test_every_plan_within_the_bound_keeps_the_fixing(seed):
 
 @pytest.mark.parametrize("seed", SEEDS[:5])
 def test_the_fixed_model_finds_the_optimum_and_nothing_below(seed):
-    """Under the fixing at the optimum CP-SAT proves the brute force's optimum; under
-    one just below it there is no plan at all (the fixing is valid for that bound too)."""
+    """Under the fixing at the optimum, task sets included, CP-SAT proves the brute
+    force's optimum (its plan passes `evaluate` in `Solver.solve`); under one just below
+    it there is no plan at all (the fixing is valid for that bound too)."""
     instance, _, found = _feasible_mission(seed)
     solver = Solver(instance)
     mission = solver.mission
@@ -109,11 +110,14 @@ def test_the_fixed_model_finds_the_optimum_and_nothing_below(seed):
         duals = relaxations.columns.duals[name, None]
         through = through_bounds(relaxations.columns, duals)
         optimum = found.optima[name]
-        result = solver.solve((name,), restriction=fix(mission, duals, through, optimum))
+        columns = relaxations.columns  # with each UAV's task sets
+        result = solver.solve((name,), restriction=fix(mission, duals, through, optimum,
+                                                        columns))
         assert result.status == Status.OPTIMAL, name
         assert result.value == pytest.approx(optimum, rel=1e-6, abs=1e-9), name
         below = optimum * (1 - 1e-3) - mission.resolution(name)
-        result = solver.solve((name,), restriction=fix(mission, duals, through, below))
+        result = solver.solve((name,), restriction=fix(mission, duals, through, below,
+                                                        columns))
         assert result.status == Status.INFEASIBLE, name
 
 
