@@ -153,7 +153,7 @@ def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], f
     sets: dict[int, TaskSets] = {}
     for u in () if columns is None else m:
         listed = task_sets(columns, duals.name, u, duals.tasks, threshold[u],
-                           {t for t, w in bars if w == u}, u not in flying)
+                           {t for t, w in bars if w == u}, u not in flying, duals.back_by)
         if listed is not None:
             sets[u] = listed
     return Fixing(duals, most, bars, flying, sets)

@@ -57,6 +57,10 @@ MAX_GROWTH = 10
 LEARN_FROM = 5
 """The best routes whose cycles widen the neighbourhoods after a labelling."""
 
+MAX_SET_LABELS = 60_000
+"""Labels kept at most by `Labelling.sets`; beyond it the listing gives up (60,000 take
+about a second: its completion bound is weak where few windows bind)."""
+
 MAX_TASKS = 62
 """Tasks a UAV may have at most for its labelling (memories are 64-bit sets)."""
 
@@ -81,10 +85,12 @@ class Priced(NamedTuple):
 
 class Labelling:
     """UAV ``rules.u``'s ng-route labelling; its arrays are built once, the costs are
-    given per call."""
+    given per call. With an ``ng_size`` of at least its tasks it is elementary (every
+    task remembers every other), as `sets` needs."""
 
-    def __init__(self, rules: RouteRules) -> None:
+    def __init__(self, rules: RouteRules, ng_size: int | None = None) -> None:
         self.rules = rules
+        self.ng_size = NG_SIZE if ng_size is None else ng_size
         m = len(rules.tasks)
         size = self.size = m + 1
         least = np.zeros((size, size), dtype=np.int64)
@@ -154,7 +160,7 @@ class Labelling:
 
     def _neighbourhoods(self) -> None:
         """Each task's neighbourhood as a bit set of positions (``near[j]`` for node j):
-        itself and its ``NG_SIZE`` - 1 nearest tasks by leg distance."""
+        itself and its ``ng_size`` - 1 nearest tasks by leg distance."""
         size = self.size
         gap = np.full((size, size), np.inf)
         for (i, j), value in self.rules.budgets[RESOURCES.index("distance_nm")].legs.items():
@@ -163,7 +169,7 @@ class Labelling:
         np.fill_diagonal(gap, -np.inf)  # a task is first in its own neighbourhood
         self.near = np.zeros(size, dtype=np.int64)
         for k, row in enumerate(gap):
-            for t in np.argsort(row, kind="stable")[:NG_SIZE]:
+            for t in np.argsort(row, kind="stable")[:self.ng_size]:
                 self.near[k + 1] |= 1 << int(t)
 
     def _learn(self, path: Sequence[int]) -> bool:
@@ -188,12 +194,7 @@ class Labelling:
         ``deadline`` (`time.monotonic`) comes first. While the least is a route with a
         cycle, the neighbourhoods grow and the labelling runs again (at most
         `MAX_GROWTH` times)."""
-        size = self.size
-        cost = np.full((size, size), np.inf)
-        for (i, j), value in legs.items():
-            if self.arc[i, j]:
-                cost[i, j] = value + (tasks[j - 1] if j != DEPOT else 0.0)
-        back = self.rules.horizon if back_by is None else min(self.rules.horizon, back_by)
+        cost, back = self._costs(legs, tasks), self._back(back_by)
         to_go = self._to_go(cost)
         for _ in range(MAX_GROWTH):
             labelled = self._label(cost, to_go, back, deadline)
@@ -213,6 +214,50 @@ class Labelling:
                     routes.append((tuple(path), rc, home))
         return Priced(least, routes)
 
+    def sets(self, legs: Mapping[tuple[int, int], float], tasks: Sequence[float],
+             threshold: float, back_by: int | None = None,
+             max_labels: int = MAX_SET_LABELS) -> dict[int, float] | None:
+        """Every set of tasks (a bit set of positions) that a route back by ``back_by``
+        CP units (if given) flies at a reduced cost at most ``threshold`` (legs and tasks
+        costed as in `price`), with the least such; None if the labels outgrow
+        ``max_labels``. The labelling must be elementary (``ng_size``), and a label
+        dominates another only where both have flown the same tasks: so each set is
+        priced over every route that flies it."""
+        size = self.size
+        cost, back = self._costs(legs, tasks), self._back(back_by)
+        room = threshold + 1e-6 * (1 + abs(threshold))
+        to_go = self._to_go(cost)
+        nodes, keys, masks = self._first(cost, to_go[size - 2], room)
+        least: dict[int, float] = {}
+        total = 0
+        for visits in range(1, size):
+            nodes, keys, masks = _same_set_dominant(nodes, keys, masks)
+            total += len(nodes)
+            if total > max_labels:
+                return None
+            _, closed = self._close(nodes, keys, masks, cost, back, room)
+            for k, rc, _ in closed:
+                flown = int(masks[k, MEMORY])
+                least[flown] = min(rc, least.get(flown, math.inf))
+            if visits == size - 1 or not len(nodes):
+                break
+            nodes, keys, masks, _ = self._extend(nodes, keys, masks, cost,
+                                                 to_go[size - 2 - visits], 0, room)
+        return least
+
+    def _costs(self, legs: Mapping[tuple[int, int], float], tasks: Sequence[float]
+               ) -> np.ndarray:
+        """``cost[i, j]``: leg (i, j) and the task at j (infinite where no arc)."""
+        cost = np.full((self.size, self.size), np.inf)
+        for (i, j), value in legs.items():
+            if self.arc[i, j]:
+                cost[i, j] = value + (tasks[j - 1] if j != DEPOT else 0.0)
+        return cost
+
+    def _back(self, back_by: int | None) -> int:
+        """The latest return: ``back_by`` if given, within the horizon."""
+        return self.rules.horizon if back_by is None else min(self.rules.horizon, back_by)
+
     def _label(self, cost: np.ndarray, to_go: np.ndarray, back: int, deadline: float
                ) -> tuple[float, list[tuple[list[int], float, int]]] | None:
         """One labelling: the least reduced cost over the ng-routes back by ``back``,
@@ -220,19 +265,7 @@ class Labelling:
         cost, least return); None if the labels outgrow `MAX_LABELS` or the
         ``deadline`` comes first."""
         size = self.size
-        # a label: node, keys (cost, E, L, -D, spent...), masks, parent (into history)
-        first = np.flatnonzero(self.arc[DEPOT, 1:]) + 1
-        masks, alive = self._visit(np.zeros((len(first), 4), dtype=np.int64), first)
-        lo = self.least[DEPOT, first]
-        since = np.full((len(first), self.within.shape[1]), -np.inf)  # nothing flown yet
-        masks, since, timely = self._timed(masks, since, first)
-        alive &= timely
-        keys = np.column_stack([cost[DEPOT, first], np.maximum(self.early[first], lo), lo,
-                                lo - self.late[first], self.spend[:, DEPOT, first].T, since])
-        ok = alive & (keys[:, 1] <= self.late[first]) & (
-            keys[:, self.spent] <= self.most).all(axis=1) & (
-            keys[:, 0] + to_go[size - 2, first] < 0)
-        nodes, keys, masks = first[ok], keys[ok], masks[ok]
+        nodes, keys, masks = self._first(cost, to_go[size - 2])
         parent = np.full(len(nodes), -1, dtype=np.int64)
         history: list[tuple[np.ndarray, np.ndarray]] = []  # per level: nodes, parents
         kept = {j: np.empty((0, keys.shape[1])) for j in range(1, size)}
@@ -266,6 +299,23 @@ class Labelling:
             paths.append((path[::-1], rc, home))
         return best, paths
 
+    def _first(self, cost: np.ndarray, to_go: np.ndarray, room: float = 0.0
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The labels of one visit (a label: node, keys (cost, E, L, -D, spent...,
+        least times since), masks) where the windows, budgets and masks allow and the
+        bound ``to_go`` leaves a reduced cost below ``room`` possible."""
+        first = np.flatnonzero(self.arc[DEPOT, 1:]) + 1
+        masks, alive = self._visit(np.zeros((len(first), 4), dtype=np.int64), first)
+        lo = self.least[DEPOT, first]
+        since = np.full((len(first), self.within.shape[1]), -np.inf)  # nothing flown yet
+        masks, since, timely = self._timed(masks, since, first)
+        alive &= timely
+        keys = np.column_stack([cost[DEPOT, first], np.maximum(self.early[first], lo), lo,
+                                lo - self.late[first], self.spend[:, DEPOT, first].T, since])
+        ok = alive & (keys[:, 1] <= self.late[first]) & (
+            keys[:, self.spent] <= self.most).all(axis=1) & (keys[:, 0] + to_go[first] < room)
+        return first[ok], keys[ok], masks[ok]
+
     def _to_go(self, cost: np.ndarray) -> np.ndarray:
         """``to_go[r, j]``: the least cost from task j back to the base with at most r
         more visits, every rule but the legs' left out (a bound for pruning)."""
@@ -275,10 +325,10 @@ class Labelling:
         return np.array(rows)
 
     def _close(self, nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray, cost: np.ndarray,
-               back: int) -> tuple[float, list[tuple[int, float, int]]]:
+               back: int, room: float = 0.0) -> tuple[float, list[tuple[int, float, int]]]:
         """The least reduced cost of the labels' routes closed by a return leg (those that
-        owe no task), and the closed routes of negative reduced cost: (label, reduced
-        cost, least return)."""
+        owe no task), and the closed routes of reduced cost below ``room``: (label,
+        reduced cost, least return)."""
         home = self.least[nodes, DEPOT]
         e, span_least, latest = keys[:, 1] + home, keys[:, 2] + home, -keys[:, 3]
         # the departure that keeps the span: at least e - span; the return cap: at most
@@ -288,7 +338,7 @@ class Labelling:
             (keys[:, self.spent] + self.spend[:, nodes, DEPOT].T) <= self.most).all(axis=1) & (
             masks[:, OWED] == 0)
         rc = keys[:, 0] + cost[nodes, DEPOT]
-        ok &= rc < 0
+        ok &= rc < room
         returns = np.maximum(e, depart + span_least)
         closed = [(int(k), float(rc[k]), int(returns[k])) for k in np.flatnonzero(ok)]
         return (float(rc[ok].min()) if ok.any() else 0.0), closed
@@ -319,10 +369,10 @@ class Labelling:
         return masks, since, (masks[:, OWED] & masks[:, BANNED]) == 0
 
     def _extend(self, nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray,
-                cost: np.ndarray, to_go: np.ndarray, offset: int
+                cost: np.ndarray, to_go: np.ndarray, offset: int, room: float = 0.0
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Every label one visit further, where the legs, windows, budgets and masks
-        allow and the bound ``to_go`` leaves a negative reduced cost possible."""
+        allow and the bound ``to_go`` leaves a reduced cost below ``room`` possible."""
         label, j = np.nonzero(self.arc[nodes, :])
         j_ok = j != DEPOT
         label, j = label[j_ok], j[j_ok]
@@ -338,7 +388,7 @@ class Labelling:
         since = old[:, self.spent.stop:] + step[:, None]
         value = old[:, 0] + cost[i, j]
         ok = (e <= self.late[j]) & (spent <= self.most).all(axis=1) & (
-            since <= self.within[j]).all(axis=1) & (value + to_go[j] < 0)
+            since <= self.within[j]).all(axis=1) & (value + to_go[j] < room)
         j, label, masks, since = j[ok], label[ok], masks[ok], since[ok]
         masks, since, timely = self._timed(masks, since, j)
         new = np.column_stack([value[ok], e[ok], span_least[ok], minus_latest[ok], spent[ok],
@@ -374,6 +424,23 @@ class Labelling:
                 kept[j] = np.concatenate([kept[j], keys[live]])
                 kept_masks[j] = np.concatenate([kept_masks[j], masks[live]])
         return nodes[alive], keys[alive], masks[alive], parent[alive]
+
+
+def _same_set_dominant(nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The labels that no other at the same node with the same memory dominates (one
+    before it in lexicographic order, which is all that can)."""
+    order = np.lexsort((*keys.T[::-1], masks[:, MEMORY], nodes))
+    nodes, keys, masks = nodes[order], keys[order], masks[order]
+    fresh = np.r_[True, (nodes[1:] != nodes[:-1]) | (masks[1:, MEMORY] != masks[:-1, MEMORY])]
+    starts = np.flatnonzero(fresh)
+    ends = np.r_[starts[1:], len(nodes)]
+    alive = np.ones(len(nodes), dtype=bool)
+    for a, b in zip(starts[ends - starts > 1], ends[ends - starts > 1], strict=True):
+        k, km = keys[a:b], masks[a:b]
+        over = _dominance(k, km, k, km) & np.tri(b - a, k=-1, dtype=bool).T
+        alive[a:b] = ~over.any(axis=0)
+    return nodes[alive], keys[alive], masks[alive]
 
 
 def _dominance(keys: np.ndarray, masks: np.ndarray, other: np.ndarray,
