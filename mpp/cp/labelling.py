@@ -57,9 +57,12 @@ MAX_GROWTH = 10
 LEARN_FROM = 5
 """The best routes whose cycles widen the neighbourhoods after a labelling."""
 
-MAX_SET_LABELS = 60_000
-"""Labels kept at most by `Labelling.sets`; beyond it the listing gives up (60,000 take
-about a second: its completion bound is weak where few windows bind)."""
+MAX_SET_LABELS = 150_000
+"""Labels kept at most by `Labelling.sets`; beyond it the listing gives up (about 2 s;
+t25_s1's UAV of 20 open tasks needs 111,445 labels at 0.25 % above the bound)."""
+
+SET_BOUND_NG = NG_SIZE
+"""The neighbourhoods of `Labelling.sets`' completion bound (`_Completion`)."""
 
 MAX_TASKS = 62
 """Tasks a UAV may have at most for its labelling (memories are 64-bit sets)."""
@@ -161,16 +164,22 @@ class Labelling:
     def _neighbourhoods(self) -> None:
         """Each task's neighbourhood as a bit set of positions (``near[j]`` for node j):
         itself and its ``ng_size`` - 1 nearest tasks by leg distance."""
+        self.near = self._nearest(self.ng_size)
+
+    def _nearest(self, count: int) -> np.ndarray:
+        """Per node, the bit set of its task's ``count`` nearest tasks by leg distance,
+        itself first (0 for the base)."""
         size = self.size
         gap = np.full((size, size), np.inf)
         for (i, j), value in self.rules.budgets[RESOURCES.index("distance_nm")].legs.items():
             gap[i, j] = value
         gap = np.minimum(gap, gap.T)[1:, 1:]
         np.fill_diagonal(gap, -np.inf)  # a task is first in its own neighbourhood
-        self.near = np.zeros(size, dtype=np.int64)
+        near = np.zeros(size, dtype=np.int64)
         for k, row in enumerate(gap):
-            for t in np.argsort(row, kind="stable")[:self.ng_size]:
-                self.near[k + 1] |= 1 << int(t)
+            for t in np.argsort(row, kind="stable")[:count]:
+                near[k + 1] |= 1 << int(t)
+        return near
 
     def _learn(self, path: Sequence[int]) -> bool:
         """Widen the neighbourhoods so that no route repeats a cycle of ``path`` (every
@@ -227,11 +236,21 @@ class Labelling:
         cost, back = self._costs(legs, tasks), self._back(back_by)
         room = threshold + 1e-6 * (1 + abs(threshold))
         to_go = self._to_go(cost)
+        # what a label has used of each limit, and the limits: the budgets, the least
+        # return (from the start of its last task, E) and the span (from departure, L)
+        arcs = np.isfinite(cost)
+        uses = np.concatenate([self.spend, self.least[None], self.least[None]])
+        limits = np.array([*self.most, back, self.rules.span])
+        completion = _Completion(cost, self._nearest(SET_BOUND_NG),
+                                 np.where(arcs[None], uses, np.inf), limits)
+        used = [*range(self.spent.start, self.spent.stop), 1, 2]  # the keys' columns
         nodes, keys, masks = self._first(cost, to_go[size - 2], room)
         least: dict[int, float] = {}
         total = 0
         for visits in range(1, size):
-            nodes, keys, masks = _same_set_dominant(nodes, keys, masks)
+            near = keys[:, 0] + completion.least(nodes, masks[:, MEMORY], size - 1 - visits,
+                                                 keys[:, used]) < room
+            nodes, keys, masks = _same_set_dominant(nodes[near], keys[near], masks[near])
             total += len(nodes)
             if total > max_labels:
                 return None
@@ -424,6 +443,67 @@ class Labelling:
                 kept[j] = np.concatenate([kept[j], keys[live]])
                 kept_masks[j] = np.concatenate([kept_masks[j], masks[live]])
         return nodes[alive], keys[alive], masks[alive], parent[alive]
+
+
+class _Completion:
+    """``least``: the least cost from a task back to the base over the ng-routes of at
+    most r more visits (neighbourhoods ``near``, as in `Labelling`; from a label's
+    memory there), r also bounded by what the label has left of each limit: a visit
+    uses at least the least that any arc into a task uses (``uses[row, i, j]``,
+    infinite where no arc), each task visited once, and the return the least of any
+    (against ``limits[row]``). It bounds the elementary labels of `Labelling.sets` far
+    tighter than `Labelling._to_go`, whose walks may repeat a cycle and ignore the
+    limits: an ng-route may not come back to a task it remembers."""
+
+    def __init__(self, cost: np.ndarray, near: np.ndarray, uses: np.ndarray,
+                 limits: np.ndarray) -> None:
+        size = len(cost)
+        entering = np.sort(uses[:, :, 1:].min(axis=1), axis=1)  # [row, k-th least visit]
+        self.spent = np.concatenate([np.zeros((len(uses), 1)), np.cumsum(entering, axis=1)], 1)
+        self.room = limits - uses[:, 1:, DEPOT].min(axis=1, initial=np.inf)
+        width = max((bin(int(b)).count("1") for b in near[1:]), default=0)
+        self.members = np.full((size, width), 63, dtype=np.int64)  # 63: never a position
+        for j in range(1, size):
+            own = [p for p in range(size - 1) if near[j] >> p & 1]
+            self.members[j, :len(own)] = own
+        states = np.arange(1 << width, dtype=np.int64)
+        remembered = np.zeros((size, len(states)), dtype=np.int64)  # positions per state
+        for b in range(width):
+            remembered |= ((states >> b) & 1)[None, :] << self.members[:, b][:, None]
+        moves = []  # per task node: where its states go on a visit of each next task
+        for j in range(1, size):
+            nxt = np.flatnonzero(np.isfinite(cost[j, 1:])) + 1
+            after = (remembered[j][None, :] & near[nxt][:, None]) | (1 << (nxt - 1))[:, None]
+            blocked = ((remembered[j][None, :] >> (nxt - 1)[:, None]) & 1) == 1
+            moves.append((nxt, self._state(nxt[:, None], after), blocked))
+        home = np.repeat(cost[:, DEPOT][:, None], len(states), axis=1)
+        tables = [home]
+        for _ in range(size - 2):
+            table = home.copy()
+            for j, (nxt, state, blocked) in enumerate(moves, start=1):
+                if len(nxt):
+                    via = cost[j, nxt][:, None] + tables[-1][nxt[:, None], state]
+                    table[j] = np.minimum(table[j], np.where(blocked, np.inf, via).min(axis=0))
+            tables.append(table)
+        self.near, self.tables = near, np.array(tables)
+
+    def _state(self, nodes: np.ndarray, remembered: np.ndarray) -> np.ndarray:
+        """The state at ``nodes`` that remembers the positions of ``remembered`` (bit
+        sets within their neighbourhoods)."""
+        members = self.members[nodes]
+        return (((remembered[..., None] >> members) & 1) << np.arange(members.shape[-1])).sum(-1)
+
+    def least(self, nodes: np.ndarray, memory: np.ndarray, visits: int, used: np.ndarray
+              ) -> np.ndarray:
+        """The bound for labels at ``nodes`` that remember the positions ``memory``
+        and have ``used`` [label, row] of the limits, with at most ``visits`` more
+        (infinite where a label cannot come back)."""
+        fits = np.stack([np.searchsorted(spent, room - u, side="right") - 1
+                         for spent, room, u in zip(self.spent, self.room, used.T, strict=True)])
+        most = np.minimum(visits, fits.min(axis=0, initial=visits))
+        bound = self.tables[np.maximum(most, 0), nodes,
+                            self._state(nodes, memory & self.near[nodes])]
+        return np.where(most < 0, np.inf, bound)
 
 
 def _same_set_dominant(nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray
