@@ -60,7 +60,8 @@ MIN_SETTLED = 2 / 3
 """A `Ladder` whose first level bars too few pairs is still climbed where it settles
 this share of them (`settled`): t18_s1's first level, with 30 of 88 pairs barred and
 every UAV's task sets, is proven in 2.4 s and the next (at its best plan) in 12.4 s;
-t25_s1's, with 45 of 180 barred and five UAVs' sets (about 40 % settled), not in 60 s."""
+t25_s1's, with 44 of 180 barred, was not in 120 s with five UAVs' sets (about 40 %
+settled) and was in 8.3 s with nine (`docs/benchmarks.md`)."""
 
 LEVEL_RATIO = 1.5
 """How much farther above the bound each level of a `Ladder` lies than the last proven

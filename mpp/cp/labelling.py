@@ -509,31 +509,42 @@ class _Completion:
 def _same_set_dominant(nodes: np.ndarray, keys: np.ndarray, masks: np.ndarray
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The labels that no other at the same node with the same memory dominates (one
-    before it in lexicographic order, which is all that can)."""
+    before it in lexicographic order, which is all that can): each label against those
+    d places after it in its group, for d = 1, 2, ... while a group is that long."""
     order = np.lexsort((*keys.T[::-1], masks[:, MEMORY], nodes))
     nodes, keys, masks = nodes[order], keys[order], masks[order]
     fresh = np.r_[True, (nodes[1:] != nodes[:-1]) | (masks[1:, MEMORY] != masks[:-1, MEMORY])]
     starts = np.flatnonzero(fresh)
     ends = np.r_[starts[1:], len(nodes)]
+    end = np.repeat(ends, ends - starts)  # each label's group end
     alive = np.ones(len(nodes), dtype=bool)
-    for a, b in zip(starts[ends - starts > 1], ends[ends - starts > 1], strict=True):
-        k, km = keys[a:b], masks[a:b]
-        over = _dominance(k, km, k, km) & np.tri(b - a, k=-1, dtype=bool).T
-        alive[a:b] = ~over.any(axis=0)
+    a = np.arange(len(nodes))
+    for d in range(1, int((ends - starts).max(initial=1))):
+        a = a[a + d < end[a]]
+        b = a + d
+        alive[b[_dominates(keys[a], masks[a], keys[b], masks[b])]] = False
     return nodes[alive], keys[alive], masks[alive]
+
+
+def _dominates(keys: np.ndarray, masks: np.ndarray, other: np.ndarray,
+               other_masks: np.ndarray) -> np.ndarray:
+    """Whether each label (``keys``, ``masks``) dominates its counterpart of ``other``
+    (the arrays broadcast over their leading axes): no worse in every key, its memory
+    and bans subsets of the other's, and the same paired tasks flown (so it owes the
+    same)."""
+    over = masks[..., PAIRS] == other_masks[..., PAIRS]
+    for c in (MEMORY, BANNED):
+        over &= (masks[..., c] & ~other_masks[..., c]) == 0
+    for c in range(keys.shape[-1]):
+        over &= keys[..., c] <= other[..., c]
+    return over
 
 
 def _dominance(keys: np.ndarray, masks: np.ndarray, other: np.ndarray,
                other_masks: np.ndarray) -> np.ndarray:
-    """``over[a, b]``: label a (``keys``, ``masks``) dominates label b of ``other``: its
-    memory and bans are subsets of b's and it has flown the same paired tasks (so it
-    owes the same)."""
-    over = masks[:, None, PAIRS] == other_masks[None, :, PAIRS]
-    for c in (MEMORY, BANNED):
-        over &= (masks[:, None, c] & ~other_masks[None, :, c]) == 0
-    for c in range(keys.shape[1]):
-        over &= keys[:, None, c] <= other[None, :, c]
-    return over
+    """``over[a, b]``: label a (``keys``, ``masks``) dominates label b of ``other``
+    (`_dominates`)."""
+    return _dominates(keys[:, None], masks[:, None], other[None], other_masks[None])
 
 
 def _dominated(keys: np.ndarray, masks: np.ndarray, kept: np.ndarray,
