@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Collection, Iterator, Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -49,8 +49,8 @@ FIX_EFFORT = 0.5
 """CP-SAT's deterministic time for the bound of one (task, UAV) pair."""
 
 FIX_SHARE = 0.3
-"""Share of `levels`' time for the pairs' bounds (`through_bounds`, shared by the
-levels)."""
+"""Share of a `Ladder`'s time left for the pairs' bounds (`through_bounds`, shared by
+its levels) of the UAVs whose task sets a level does not list."""
 
 FIXING_STEP = 0.0025
 """The first level of `levels` above the relaxation's bound (relative), and the least
@@ -113,15 +113,16 @@ class Fixing:
 
 def through_bounds(columns: ColumnGeneration, duals: Duals, deadline: float = math.inf,
                    effort: float = FIX_EFFORT,
-                   give_up: Callable[[Mapping[tuple[int, int], float]], bool] | None = None
-                   ) -> dict[tuple[int, int], float]:
+                   give_up: Callable[[Mapping[tuple[int, int], float]], bool] | None = None,
+                   uavs: Collection[int] | None = None) -> dict[tuple[int, int], float]:
     """(task, UAV) -> a lower bound on the reduced cost under ``duals`` of the UAV's
     routes through the task (`_Pricing.least_visiting`; one solve for interchangeable
-    UAVs), for the pairs reached by ``deadline`` (`time.monotonic`), or before
-    ``give_up`` says yes to the bounds found so far. They do not depend on the level a
-    `Fixing` is for."""
+    UAVs), for the pairs of ``uavs`` (all if None) reached by ``deadline``
+    (`time.monotonic`), or before ``give_up`` says yes to the bounds found so far. They
+    do not depend on the level a `Fixing` is for."""
     twins = _twins(columns.relaxation.mission)
-    groups = [twins.get(u, (u,)) for u in columns.flyers if twins.get(u, (u,))[0] == u]
+    groups = [twins.get(u, (u,)) for u in columns.flyers if twins.get(u, (u,))[0] == u
+              and (uavs is None or any(w in uavs for w in twins.get(u, (u,))))]
     jobs = [(group, k) for group in groups if group[0] in duals.least
             for k in range(len(columns.pricing(group[0]).tasks))]  # built before the threads
 
@@ -145,19 +146,22 @@ def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], f
     """The `Fixing` of the plans with ``duals.name`` at most ``most``, from the pairs'
     ``through`` bounds (`through_bounds`; a pair without one stays open), with each
     priced UAV's sets of tasks where ``columns`` (their route relaxation) are given and
-    the UAV has few enough (`mpp.cp.task_sets`)."""
+    the labelling lists them (`mpp.cp.task_sets`): a UAV's tasks in none of its sets
+    are barred too."""
     m, twins = _floors(mission, duals)
     delta = most - duals.bound
     flying = frozenset(u for u in m if -m[u] > delta and u not in twins)
     threshold = thresholds(mission, duals, most)
-    bars = barred(through, threshold)
+    bars = set(barred(through, threshold))
     sets: dict[int, TaskSets] = {}
     for u in () if columns is None else m:
         listed = task_sets(columns, duals.name, u, duals.tasks, threshold[u],
                            {t for t, w in bars if w == u}, u not in flying, duals.back_by)
         if listed is not None:
             sets[u] = listed
-    return Fixing(duals, most, bars, flying, sets)
+            flown = frozenset().union(*(tasks for tasks, _ in listed))
+            bars |= {(t, w) for t, w in mission.x if w == u and t not in flown}
+    return Fixing(duals, most, frozenset(bars), flying, sets)
 
 
 def settled(mission: MissionModel, fixing: Fixing) -> int:
@@ -232,7 +236,11 @@ class Ladder:
         self.scale = abs(duals.bound) or max(best - duals.bound, 1e-9)
         self.top = (best - duals.bound) / self.scale
         """The step of the level at ``best``."""
-        self.through: dict[tuple[int, int], float] | None = None
+        self.through: dict[tuple[int, int], float] = {}
+        self.bounded: set[int] = set()
+        """The pairs' bounds (`through_bounds`), computed only for the UAVs whose task
+        sets a level does not list (theirs bar more: 84 pairs of t25_s1's at 0.25 %
+        above L, where the bounds bar 44), and those UAVs."""
         self.proven, self.cut, self.step = 0.0, math.inf, min(FIXING_STEP, self.top)
         """The highest step proven empty, the least cut short, and the next."""
         self.over = False
@@ -252,21 +260,26 @@ class Ladder:
         began = time.monotonic()
         mission = self.solver.mission
         pairs = len(mission.x)
-        if self.through is None:
-            first = thresholds(mission, self.duals, self.level(self.step))
+        first = thresholds(mission, self.duals, self.level(self.step))
 
-            def hopeless(found: Mapping[tuple[int, int], float]) -> bool:
-                """Whether so many pairs are open at the first level that it cannot
-                bar ``min_barred`` of them: the other bounds are not needed, as it is
-                solved only if its task sets settle enough pairs, with the bounds found."""
-                return len(found) - len(barred(found, first)) > (1 - self.min_barred) * pairs
+        def hopeless(found: Mapping[tuple[int, int], float]) -> bool:
+            """Whether so many pairs are open at the first level that it cannot bar
+            ``min_barred`` of them: the other bounds are not needed, as it is solved
+            only if its task sets settle enough pairs, with the bounds found."""
+            return len(found) - len(barred(found, first)) > (1 - self.min_barred) * pairs
 
-            self.through = through_bounds(
-                self.columns, self.duals, time.monotonic() + FIX_SHARE * left(),
-                give_up=hopeless if self.min_barred > 0 else None)
         while not self.over and left() > 0:
             most = self.level(self.step)
             fixing = fix(mission, self.duals, self.through, most, self.columns)
+            unbounded = [u for u in self.duals.least
+                         if u not in fixing.sets and u not in self.bounded]
+            if unbounded:  # the pairs' bounds of the UAVs whose sets are not listed
+                self.through |= through_bounds(
+                    self.columns, self.duals, time.monotonic() + FIX_SHARE * left(),
+                    give_up=hopeless if self.min_barred > 0 and not self.bounded else None,
+                    uavs=unbounded)
+                self.bounded |= set(unbounded)
+                fixing = fix(mission, self.duals, self.through, most, self.columns)
             if self.proven == 0 and len(fixing.barred) < self.min_barred * pairs and (
                     settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True

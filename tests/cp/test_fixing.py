@@ -211,28 +211,53 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     listed), always; and a bound it gives up on is one the pairs' bounds need not give
     (`through_bounds` stops starting solves, and every bound it gave is the full run's)."""
     import mpp.cp.fixing
-    from mpp.cp.fixing import FIXING_STEP, barred, fix, settled, thresholds
+    from mpp.cp.fixing import FIXING_STEP, fix, settled
 
     found, solver, relaxations, duals = _distance_duals(seed)
     name = "distance_nm"
     best = found.optima[name] * 2
     through = through_bounds(relaxations.columns, duals)
-    first = barred(through, thresholds(solver.mission, duals,
-                                       duals.bound + FIXING_STEP * abs(duals.bound)))
-    share = len(first) / len(solver.mission.x)
+    level = duals.bound + FIXING_STEP * abs(duals.bound)
+    first = fix(solver.mission, duals, {}, level, relaxations.columns)
+    assert first.sets.keys() == duals.least.keys()  # so the ladder bounds no pair
+    share = len(first.barred) / len(solver.mission.x)
     monkeypatch.setattr(mpp.cp.fixing, "MIN_SETTLED", 1.1)
     for min_barred in (share / 2, share, min(1.0, share + 0.01), 1.0):
         solved = list(levels(solver, relaxations.columns, duals, best,
                              min_barred=min_barred))
-        assert bool(solved) == (len(first) >= min_barred * len(solver.mission.x)), min_barred
+        assert bool(solved) == (len(first.barred) >= min_barred * len(solver.mission.x)), (
+            min_barred)
     monkeypatch.setattr(mpp.cp.fixing, "MIN_SETTLED", 1.0)
-    level = duals.bound + FIXING_STEP * abs(duals.bound)
     fixing = fix(solver.mission, duals, through, level, relaxations.columns)
     assert settled(solver.mission, fixing) == len(solver.mission.x)
     assert list(levels(solver, relaxations.columns, duals, best, min_barred=1.0))
     some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
     assert 0 < len(some) < len(through)
     assert all(some[pair] == through[pair] for pair in some)
+
+
+def test_the_ladder_bounds_the_pairs_of_the_uavs_whose_sets_are_not_listed(monkeypatch):
+    """A UAV's task sets bar its tasks in none of them, so a ladder bounds the pairs
+    (`through_bounds`) only of the UAVs whose sets a level does not list: none where
+    every UAV is listed, and only u's (and its twins') where u's are not (a stub). Both
+    ladders prove the optimum, and every pair barred by the sets is one that no plan
+    within the level flies (`test_every_plan_within_the_bound_keeps_the_fixing`)."""
+    import mpp.cp.fixing
+    from mpp.cp.fixing import Ladder, _twins
+
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    best = found.optima["distance_nm"]
+    listed = Ladder(solver, relaxations.columns, duals, best)
+    assert list(listed.climb())[-1].result.status == Status.OPTIMAL
+    assert listed.through == {} and listed.bounded == set()
+    u = min(duals.least)
+    real = mpp.cp.fixing.task_sets
+    monkeypatch.setattr(mpp.cp.fixing, "task_sets", lambda columns, name, w, *rest: (
+        None if w == u else real(columns, name, w, *rest)))
+    unlisted = Ladder(solver, relaxations.columns, duals, best)
+    assert list(unlisted.climb())[-1].result.status == Status.OPTIMAL
+    assert unlisted.bounded == {u} and unlisted.through
+    assert {w for _, w in unlisted.through} <= set(_twins(solver.mission).get(u, (u,)))
 
 
 @pytest.mark.parametrize("seconds, solved", [(0.0, None), (3600.0, 1)])
