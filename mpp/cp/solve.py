@@ -519,7 +519,8 @@ def optimize(instance: Instance, objective: str | Sequence[str], bounds: Mapping
     Without a ``hint``, the regret-insertion plan for the first objective is the hint.
     ``time_limit`` covers building the hint and the model too. ``on_solution(seconds,
     value)`` is called at each CP-SAT solution of the first objective (seconds since the
-    model was built)."""
+    model was built). The levels need `FIXING_FROM_SECONDS` left once the hint and the
+    model are built (a limit of exactly 120 s does not reach them at 25 tasks)."""
     from mpp.cp.explain import explain_infeasibility
     from mpp.heuristic import construct
 
