@@ -117,6 +117,13 @@ def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
     return routes
 
 
+def return_by(mission: MissionModel, makespan: float) -> int:
+    """The pricing's latest return (CP units) for the plans of makespan at most
+    ``makespan`` hours: a plan's return r maps to ceil(r / q), one unit more for
+    rounding."""
+    return math.ceil(makespan / mission.time_unit_h) + 1
+
+
 def route_costs(relaxation: RoutingLP, rules: RouteRules, name: str,
                 duals: Sequence[float] | None = None
                 ) -> tuple[dict[tuple[int, int], float], list[float]]:
@@ -307,8 +314,7 @@ class ColumnGeneration:
         `MAX_ITERATIONS` or ``time_limit`` seconds; at least ``floor`` (a known bound)."""
         deadline = time.monotonic() + time_limit
         mission = self.relaxation.mission
-        # a plan's return r maps to the pricing's ceil(r / q): one unit more for rounding
-        back_by = None if makespan is None else math.ceil(makespan / mission.time_unit_h) + 1
+        back_by = None if makespan is None else return_by(mission, makespan)
         inst = mission.instance
         required = [task.uavs_required for task in inst.tasks]
         lp = pywraplp.Solver.CreateSolver("GLOP")
@@ -381,7 +387,7 @@ class ColumnGeneration:
         full (each a set of (task, UAV) pairs, flown or not): UAV -> its tasks, or None
         if CP-SAT finds none within ``time_limit`` seconds."""
         mission = self.relaxation.mission
-        back_by = None if makespan is None else math.ceil(makespan / mission.time_unit_h) + 1
+        back_by = None if makespan is None else return_by(mission, makespan)
         cheapest: dict[tuple[int, frozenset[int]], float] = {}
         for r in self.routes:
             if r.tasks and name in r.values and (back_by is None or r.back <= back_by):

@@ -142,12 +142,13 @@ def through_bounds(columns: ColumnGeneration, duals: Duals, deadline: float = ma
 
 
 def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], float],
-        most: float, columns: ColumnGeneration | None = None) -> Fixing:
+        most: float, columns: ColumnGeneration | None = None,
+        listed: Mapping[int, TaskSets] | None = None) -> Fixing:
     """The `Fixing` of the plans with ``duals.name`` at most ``most``, from the pairs'
     ``through`` bounds (`through_bounds`; a pair without one stays open), with each
     priced UAV's sets of tasks where ``columns`` (their route relaxation) are given and
-    the labelling lists them (`mpp.cp.task_sets`): a UAV's tasks in none of its sets
-    are barred too."""
+    the labelling lists them (`mpp.cp.task_sets`), or as ``listed`` already at this
+    level: a UAV's tasks in none of its sets are barred too."""
     m, twins = _floors(mission, duals)
     delta = most - duals.bound
     flying = frozenset(u for u in m if -m[u] > delta and u not in twins)
@@ -155,11 +156,13 @@ def fix(mission: MissionModel, duals: Duals, through: Mapping[tuple[int, int], f
     bars = set(barred(through, threshold))
     sets: dict[int, TaskSets] = {}
     for u in () if columns is None else m:
-        listed = task_sets(columns, duals.name, u, duals.tasks, threshold[u],
-                           {t for t, w in bars if w == u}, u not in flying, duals.back_by)
-        if listed is not None:
-            sets[u] = listed
-            flown = frozenset().union(*(tasks for tasks, _ in listed))
+        own = (listed or {}).get(u)
+        if own is None:
+            own = task_sets(columns, duals.name, u, duals.tasks, threshold[u],
+                            {t for t, w in bars if w == u}, u not in flying, duals.back_by)
+        if own is not None:
+            sets[u] = own
+            flown = frozenset().union(*(tasks for tasks, _ in own))
             bars |= {(t, w) for t, w in mission.x if w == u and t not in flown}
     return Fixing(duals, most, frozenset(bars), flying, sets)
 
@@ -278,8 +281,8 @@ class Ladder:
                     self.columns, self.duals, time.monotonic() + FIX_SHARE * left(),
                     give_up=hopeless if self.min_barred > 0 and not self.bounded else None,
                     uavs=unbounded)
-                self.bounded |= set(unbounded)
-                fixing = fix(mission, self.duals, self.through, most, self.columns)
+                self.bounded |= set(unbounded)  # the sets listed stay: their bars did not change
+                fixing = fix(mission, self.duals, self.through, most, self.columns, fixing.sets)
             if self.proven == 0 and len(fixing.barred) < self.min_barred * pairs and (
                     settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True

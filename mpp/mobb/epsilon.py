@@ -32,7 +32,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 
-from mpp.cp.columns import Relaxations
+from mpp.cp.columns import Relaxations, return_by
 from mpp.cp.covers import route_plan
 from mpp.cp.fixing import Ladder, Level
 from mpp.cp.floors import SUMMED, floors
@@ -41,7 +41,7 @@ from mpp.cp.solve import Result, Solver, Status, gap_limit
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
-from mpp.front import Front, excess, nondominated
+from mpp.front import Front, nondominated
 from mpp.mobb.region import (
     INF,
     LowerBoundSet,
@@ -50,6 +50,7 @@ from mpp.mobb.region import (
     first_excess,
     inside,
     split,
+    worst_corner,
 )
 from mpp.model import OBJECTIVES, FrozenMap, Instance, Plan
 
@@ -417,7 +418,7 @@ class _Search:
             corners = self.lower_bound_set().corners
             if not known or not corners:
                 return
-            worst = max(corners, key=lambda c: min(excess(p, c) for p in known))
+            worst = worst_corner(known, corners)
             caps = [cap for (_, cap), bound in self.statements
                     if cap is not None and cap not in tried and cap >= worst[1]
                     and bound <= worst[0] * (1 + 1e-9)]
@@ -425,11 +426,10 @@ class _Search:
                 return
             cap = min(caps)
             tried.add(cap)
-            back_by = math.ceil(cap / mm.time_unit_h) + 1  # as `ColumnGeneration.bound`
-            duals = relaxations.columns.duals.get((first, back_by))
+            duals = relaxations.columns.duals.get((first, return_by(mm, cap)))
             if duals is None:
                 continue
-            units = mm.to_units("makespan_h", cap) + mm.resolution_units("makespan_h")
+            units = self._cap_units(cap)
             best = min((p[0] for p in known if p[1] <= cap), default=math.inf)
             hint, _ = self._hint(first, {"makespan_h": units})
             self._log_gap(f"the levels under makespan_h <= {cap:.6g} get the time left")
@@ -472,10 +472,15 @@ class _Search:
             self.statements.append(((None, cap), first))
             if _attained(front, first, cap):
                 continue
-            mm = self.solver.mission  # a plan's CP makespan is up to the resolution above it
-            units = mm.to_units("makespan_h", cap) + mm.resolution_units("makespan_h")
+            units = self._cap_units(cap)
             if (point := self.fly_routes(relaxations, {"makespan_h": units}, deadline)):
                 front.append(point)
+
+    def _cap_units(self, cap: float) -> int:
+        """The CP bound on makespan that keeps every plan of makespan at most ``cap``
+        hours: a plan's CP makespan is up to the resolution above it."""
+        mm = self.solver.mission
+        return mm.to_units("makespan_h", cap) + mm.resolution_units("makespan_h")
 
     def known(self) -> list[tuple[float, ...]]:
         """The objective values of the points found and the plans hinted."""

@@ -93,6 +93,13 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
     return None if value == float("inf") else value
 
 
+def worst_corner(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]]
+                 ) -> Sequence[float]:
+    """The corner that sets the certified gap of ``front`` (both non-empty): the one
+    farthest from its nearest point."""
+    return max(corners, key=lambda c: min(excess(p, c) for p in front))
+
+
 def first_excess(front: Sequence[Sequence[float]], ideal_first: float) -> float:
     """The least f1 of ``front`` over the ideal ``ideal_first``, relative: a floor of the
     certified gap that no statement "every plan with f2 <= b has f1 >= LB" lowers (each
@@ -118,7 +125,7 @@ def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[flo
     and (its f1, b), and the cap whose worse part is nearest the front is chosen."""
     if not front or not corners:
         return None
-    worst = max(corners, key=lambda c: min(excess(p, c) for p in front))
+    worst = worst_corner(front, corners)
     shortfall = first_excess(front, min(c[0] for c in corners))
 
     def expected(cap: float) -> float:
