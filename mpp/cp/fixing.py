@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Collection, Iterator, Mapping
+from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -55,6 +55,10 @@ its levels) of the UAVs whose task sets a level does not list."""
 FIXING_STEP = 0.0025
 """The first level of `levels` above the relaxation's bound (relative), and the least
 step between two of its levels."""
+
+LATER_STAGE_EFFORT = 1.0
+"""A level's later lexicographic stages (`Ladder`'s ``then``) may each take as long as
+its first did (`Solver.solve`'s ``stage_effort``)."""
 
 MIN_SETTLED = 2 / 3
 """A `Ladder` whose first level bars too few pairs is still climbed where it settles
@@ -229,12 +233,16 @@ class Ladder:
     ``min_barred`` of the (task, UAV) pairs and settles fewer than `MIN_SETTLED`:
     there CP-SAT rarely proves a level (`docs/benchmarks.md`). With CP-unit ``bounds``
     (a makespan cap, for the duals of a generation under it) the levels are over the
-    plans within them."""
+    plans within them. Objectives ``then`` order a level's plans of the least f after
+    it (lexicographic stages, each as long as the first at most: `LATER_STAGE_EFFORT`),
+    so that a front's walk under makespan caps takes the fastest of them."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
-                 min_barred: float = 0.0, bounds: Mapping[str, int] | None = None) -> None:
+                 min_barred: float = 0.0, bounds: Mapping[str, int] | None = None,
+                 then: Sequence[str] = ()) -> None:
         self.solver, self.columns, self.duals, self.bounds = solver, columns, duals, bounds
+        self.objectives = (duals.name, *then)
         self.best, self.hint, self.workers, self.min_barred = best, hint, workers, min_barred
         self.scale = abs(duals.bound) or max(best - duals.bound, 1e-9)
         self.top = (best - duals.bound) / self.scale
@@ -288,7 +296,8 @@ class Ladder:
                 self.over = True
                 return
             result = self.solver.solve(
-                (self.duals.name,), self.bounds, restriction=fixing,
+                self.objectives, self.bounds, restriction=fixing,
+                stage_effort=LATER_STAGE_EFFORT if len(self.objectives) > 1 else None,
                 hint=self.hint if most >= self.best else None, complete_hint=most >= self.best,
                 workers=self.workers, time_limit=None if deadline is None else max(0.01, left()))
             # a plan above the level is above its bound too: the bound holds for every

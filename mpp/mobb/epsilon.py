@@ -45,6 +45,7 @@ from mpp.front import Front, nondominated
 from mpp.mobb.region import (
     INF,
     LowerBoundSet,
+    beaten,
     cap_to_lift,
     certified_gap,
     first_excess,
@@ -111,6 +112,12 @@ class _Search:
     unrefined: set[tuple[int, ...]] = field(default_factory=set)
     """Points whose later stages were cut short: possibly dominated, they are dropped
     when a later point is no worse (f1 up to the tie and the gap limit: `no_worse`)."""
+    caps_relaxed: set[float] = field(default_factory=set)
+    """The makespan caps the route relaxation has bounded (`lift_by_makespan`)."""
+    futile_cap: float = math.inf
+    """The least cap whose relaxation bound lifted nothing: looser ones cannot."""
+    caps_laddered: set[float] = field(default_factory=set)
+    """The caps whose fixing levels have climbed (`lift_capped_corner`)."""
 
     def __post_init__(self) -> None:
         self.solver = self.given or Solver(self.instance)
@@ -118,7 +125,7 @@ class _Search:
         self.f1_gap = gap_limit(self.solver.mission, self.objectives[0])
         low = floors(self.solver.mission)  # the certificate's ideal point before any solve
         self.ideal = [low[n] for n in self.objectives]
-        self._hint_values = [(evaluate(self.instance, p).objectives, p) for p in self.hints]
+        self.hinted = [(evaluate(self.instance, p).objectives, p) for p in self.hints]
 
     # ------------------------------------------------------------------ solves
     def budget_spent(self) -> bool:
@@ -193,7 +200,7 @@ class _Search:
         first solution at once. Else the last point found, and False: CP-SAT repairs it."""
         mm = self.solver.mission
         fits = [(values[first], k, plan) for k, (values, plan) in enumerate(
-            [(r.objectives, r.plan) for r in self.found.values()] + self._hint_values)
+            [(r.objectives, r.plan) for r in self.found.values()] + self.hinted)
             if all(values[n] <= b * mm.unit[n] - mm.resolution(n) for n, b in bounds.items())]
         if fits:
             return min(fits, key=lambda f: f[:2])[2], True
@@ -294,7 +301,10 @@ class _Search:
         under makespan caps (`lift_by_makespan`); until ``deadline``. The levels get
         `FIXING_SHARE` of the time, or all of it where makespan caps follow but the
         certified gap is at the ideal f1, which they cannot lower (`_gap_at_ideal`);
-        where it is there after the caps, the levels go on with the time they left."""
+        where it is there after the caps, the levels go on with the time they left, and
+        elsewhere the levels under the caps lift the corners the caps left
+        (`lift_capped_corner`). The caps and those levels go in rounds until a round
+        proves and finds nothing, or the certificate closes (`closed`)."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
@@ -316,14 +326,29 @@ class _Search:
             ladder = self.ladder(relaxations)
             if ladder is not None:
                 self.lift_by_fixing(ladder, stop)
-        if capped:
+        if capped and _attained(self.known(), self.ideal[0]):
+            self.sweep_by_levels(relaxations, deadline)
+        first_round = True
+        while capped and _left(deadline) > 0 and not self.closed():
+            before = self._progress()
             self.lift_by_makespan(relaxations, deadline)
+            if not first_round and self._progress() == before:
+                break  # no new cap: the levels have seen these corners already
+            first_round = False
             if (ladder is not None and not ladder.over and not self.budget_spent()
                     and _left(deadline) > 0 and self._gap_at_ideal()):
                 self._log_gap("the levels go on with the time left")
                 self.lift_by_fixing(ladder, deadline)
             elif not self._gap_at_ideal():
                 self.lift_capped_corner(relaxations, deadline)
+            # the levels' plans open new caps, their bounds leave new corners: again,
+            # until a round proves and finds nothing
+            capped = self._progress() != before
+
+    def _progress(self) -> tuple:
+        """What the certificate's rounds change: the statements, the ideal point and
+        the points known."""
+        return len(self.statements), tuple(self.ideal), len(self.known())
 
     def _gap_at_ideal(self) -> bool:
         """Whether the certified gap of the points known is the least f1's excess over
@@ -364,8 +389,8 @@ class _Search:
 
     def ladder(self, relaxations: Relaxations) -> Ladder | None:
         """The fixing levels (`mpp.cp.fixing.Ladder`) of the route relaxation's duals over
-        every plan, up to the best point known, or None if there are no duals, points or
-        sub-solves left."""
+        every plan, up to the best point known (a level's plans of the least f1 ordered
+        by f2 after it), or None if there are no duals, points or sub-solves left."""
         first = self.objectives[0]
         duals = relaxations.columns.duals.get((first, None))
         known = [point[0] for point in self.known()]
@@ -373,7 +398,7 @@ class _Search:
             return None
         hint, _ = self._hint(first, {})
         return Ladder(self.solver, relaxations.columns, duals, min(known), hint,
-                      self.workers, FIXING_MIN_BARRED)
+                      self.workers, FIXING_MIN_BARRED, then=self.objectives[1:2])
 
     def lift_by_fixing(self, ladder: Ladder, deadline: float | None) -> None:
         """Raise the ideal f1 by CP-SAT over the plans of f1 at most rising levels, with
@@ -396,7 +421,7 @@ class _Search:
         log.info("fixing: %s >= %.6g %s (level %.6g: %s; %d of %d pairs barred, %.1f s)",
                  self.objectives[0], level.bound, where, level.most,
                  "no plan" if status == Status.INFEASIBLE else
-                 "proven" if status == Status.OPTIMAL else "cut short",
+                 "proven" if level.result.proven_stages >= 1 else "cut short",
                  level.barred, len(self.solver.mission.x), level.seconds)
         if level.result.plan is not None:
             self._keep(self.key(level.result), level.result)
@@ -405,45 +430,81 @@ class _Search:
         """Where the certified gap is set by a corner within a makespan cap's statement
         (its makespan at most the cap, its f1 at least the statement's bound: left by
         that statement, or by the ideal point where the caps' bounds are below it),
-        raise that statement's bound by the fixing levels of the generation under the
-        least such cap, over the plans within it (`Ladder` with the cap as a bound),
-        until ``deadline``; then the next such corner, while the corner moves and a
-        ladder climbs (on t25_s3 each skipped ladder cost 7-37 s of pairs' bounds). Each
-        level's bound is a statement of its cap."""
-        first = self.objectives[0]
-        mm = self.solver.mission
-        tried: set[float] = set()
-        while _left(deadline) > 0 and not self.budget_spent():
+        raise that statement's bound by the fixing levels under the least such cap
+        (`climb_under`), until ``deadline``; then the next such corner, while the corner
+        moves and a ladder climbs (on t25_s3 each skipped ladder cost 7-37 s of pairs'
+        bounds)."""
+        while _left(deadline) > 0 and not self.budget_spent() and not self.closed():
             known = self.known()
             corners = self.lower_bound_set().corners
             if not known or not corners:
                 return
             worst = worst_corner(known, corners)
             caps = [cap for (_, cap), bound in self.statements
-                    if cap is not None and cap not in tried and cap >= worst[1]
+                    if cap is not None and cap not in self.caps_laddered and cap >= worst[1]
                     and bound <= worst[0] * (1 + 1e-9)]
             if not caps:
                 return
-            cap = min(caps)
-            tried.add(cap)
-            duals = relaxations.columns.duals.get((first, return_by(mm, cap)))
-            if duals is None:
-                continue
-            units = self._cap_units(cap)
-            best = min((p[0] for p in known if p[1] <= cap), default=math.inf)
-            hint, _ = self._hint(first, {"makespan_h": units})
-            self._log_gap(f"the levels under makespan_h <= {cap:.6g} get the time left")
-            ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
-                            self.workers, FIXING_MIN_BARRED, {"makespan_h": units})
-            climbed = False
-            for level in ladder.climb(deadline):
-                climbed = True
-                self._take(level, f"with makespan_h <= {cap:.6g}")
-                self.statements.append(((None, cap), level.bound))
-                if self.budget_spent():
-                    return
-            if not climbed:  # too few pairs settled: the other caps' would be alike
+            statements = len(self.statements)
+            if self.climb_under(relaxations, min(caps), deadline) and len(
+                    self.statements) == statements:
+                return  # too few pairs settled: the other caps' would be alike
+
+    def climb_under(self, relaxations: Relaxations, cap: float, deadline: float | None
+                    ) -> bool:
+        """Climb the fixing levels of the route relaxation's generation under makespan
+        ``cap`` (its duals, the cap a bound of every level) over the plans within it,
+        up to the best point known there, until ``deadline``; each level's bound is a
+        statement of the cap. False if that generation left no duals."""
+        first = self.objectives[0]
+        self.caps_laddered.add(cap)
+        duals = relaxations.columns.duals.get((first, return_by(self.solver.mission, cap)))
+        if duals is None:
+            return False
+        units = self._cap_units(cap)
+        best = min((p[0] for p in self.known() if p[1] <= cap), default=math.inf)
+        hint, _ = self._hint(first, {"makespan_h": units})
+        self._log_gap(f"the levels under makespan_h <= {cap:.6g} get the time left")
+        ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
+                        self.workers, FIXING_MIN_BARRED, {"makespan_h": units},
+                        then=("makespan_h",))
+        for level in ladder.climb(deadline):
+            self._take(level, f"with makespan_h <= {cap:.6g}")
+            self.statements.append(((None, cap), level.bound))
+            if self.budget_spent():
+                break
+        return True
+
+    def sweep_by_levels(self, relaxations: Relaxations, deadline: float | None) -> None:
+        """Where the least f1 is proven, walk the front as the sweep does, each of its
+        sub-solves done by the route relaxation under the makespan cap just under the
+        last point's (`cap_under`) and the fixing levels of that generation
+        (`climb_under`), which find the next point and prove it; until a step leaves
+        its least f1 unproven, the cap falls below the ideal makespan (no plan is
+        faster) or below every plan known, the certificate closes or ``deadline``. At
+        18 tasks a step takes seconds, where the sweep's CP-SAT sub-solves are cut
+        short after minutes."""
+        first = self.objectives[0]
+        cap = math.inf
+        while _left(deadline) > 0 and not self.budget_spent() and not self.closed():
+            least = max([self.ideal[0]] + [b for (_, c), b in self.statements
+                                           if c is not None and c >= cap])
+            known = self.known()
+            if not _attained(known, least, cap):
                 return
+            cap = self.cap_under(min(p[1] for p in known
+                                     if p[1] <= cap and p[0] <= least * (1 + TIE_TOLERANCE)))
+            if cap < self.ideal[1] or cap in self.caps_relaxed:
+                return
+            began = time.monotonic()
+            bound = relaxations.bound_by_makespan(first, cap, _left(deadline))
+            log.info("relaxation: %s >= %.6g with makespan_h <= %.6g (%.1f s)",
+                     first, bound, cap, time.monotonic() - began)
+            self.caps_relaxed.add(cap)
+            self.statements.append(((None, cap), bound))
+            if not any(p[1] <= cap for p in self.known()):
+                return  # no plan known under the cap: its levels would have no end
+            self.climb_under(relaxations, cap, deadline)
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route
@@ -454,27 +515,54 @@ class _Search:
         cap the routes are flown unless a point there attains its bound. The sweep's
         statements there are CP-SAT's bounds of sub-solves cut short, far weaker at 18
         tasks and more."""
-        known = self.known()
-        front = [known[k] for k in nondominated(known)]
-        tried: set[float] = set()
-        futile = math.inf  # the least cap whose bound lifted nothing: looser ones cannot
+        front = self.closing_front()
         while _left(deadline) > 0:
-            cap = cap_to_lift(front, self.lower_bound_set().corners, CAP_STEP, tried, futile)
-            if cap is None:
+            cap = cap_to_lift(front, self.lower_bound_set().corners, self.cap_under,
+                              self.caps_relaxed, self.futile_cap)
+            if cap is None or self.closed():
                 return
-            tried.add(cap)
+            self.caps_relaxed.add(cap)
             began = time.monotonic()
             first = relaxations.bound_by_makespan(self.objectives[0], cap, _left(deadline))
             log.info("relaxation: %s >= %.6g with makespan_h <= %.6g (%.1f s)",
                      self.objectives[0], first, cap, time.monotonic() - began)
             if first <= self.ideal[0]:
-                futile = cap
+                self.futile_cap = cap
             self.statements.append(((None, cap), first))
             if _attained(front, first, cap):
                 continue
             units = self._cap_units(cap)
             if (point := self.fly_routes(relaxations, {"makespan_h": units}, deadline)):
                 front.append(point)
+
+    def cap_under(self, makespan: float) -> float:
+        """The makespan cap just under a point's ``makespan`` hours: the real bound
+        (`real_bounds`) of the sweep's CP bound under it (`_below`), so the gap a cap
+        leaves beside its point is the sweep's tie step and the model's resolution, as
+        on a proven front. The point is outside the cap in the CP model (its CP makespan
+        is at least its own) and, as long as the model's resolution exceeds the route
+        relaxation's rounding of a route's return (a CP unit per leg), outside it in the
+        relaxation too."""
+        units = math.ceil(makespan / self.solver.mission.unit["makespan_h"])
+        return self.real_bounds((_below(units),))[1]
+
+    def closed(self) -> bool:
+        """Whether the certificate has closed (`closed_front`): nothing is left to prove."""
+        return self.closed_front() is not None
+
+    def closed_front(self) -> list[tuple[float, ...]] | None:
+        """The points known that no plan beats by more than MODEL.md's resolution
+        (`beaten`), if their certified gap is at most `CLOSED_GAP`: then they are an
+        exact front (`exact_front`). None otherwise."""
+        corners = self.lower_bound_set().corners
+        points = [p for p in self.closing_front() if not beaten(p, corners, MODEL_RESOLUTION)]
+        gap = certified_gap(points, corners)
+        return points if gap is not None and gap <= CLOSED_GAP else None
+
+    def closing_front(self) -> list[tuple[float, ...]]:
+        """The non-dominated points of the plans found and hinted."""
+        known = self.known()
+        return [known[k] for k in nondominated(known)]
 
     def _cap_units(self, cap: float) -> int:
         """The CP bound on makespan that keeps every plan of makespan at most ``cap``
@@ -486,7 +574,7 @@ class _Search:
         """The objective values of the points found and the plans hinted."""
         return [tuple(values[n] for n in self.objectives)
                 for values in [r.objectives for r in self.found.values()]
-                + [values for values, _ in self._hint_values]]
+                + [values for values, _ in self.hinted]]
 
     def lower_bound_set(self) -> LowerBoundSet:
         lower = LowerBoundSet(self.ideal)
@@ -497,9 +585,11 @@ class _Search:
 
 def _attained(points: Sequence[Sequence[float]], first: float, cap: float = math.inf
               ) -> bool:
-    """Whether some point with f2 <= ``cap`` has f1 within `CAP_STEP` of the bound
-    ``first``: no plan flown there could lower the gap by more than the step."""
-    return any(p[0] <= first * (1 + CAP_STEP) and (len(p) < 2 or p[1] <= cap) for p in points)
+    """Whether some point with f2 <= ``cap`` has f1 within the tie step (`TIE_TOLERANCE`)
+    of the bound ``first``: no plan flown or level solved there could lower the gap by
+    more than that."""
+    return any(p[0] <= first * (1 + TIE_TOLERANCE) and (len(p) < 2 or p[1] <= cap)
+               for p in points)
 
 
 def _left(deadline: float | None) -> float:
@@ -522,11 +612,16 @@ def _below(value: int) -> int:
     return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
 
-CAP_STEP = 1e-3
-"""How far below a point's makespan (relative) `_Search.lift_by_makespan` caps it: the
-route relaxation rounds each leg's time down, so a cap within a few CP units of a plan's
-makespan does not exclude it; the corner the cap leaves by the point costs the
-certified gap at most this much."""
+MODEL_RESOLUTION = 1e-3
+"""MODEL.md: `exact: true` holds up to the solver's resolution, at most 1e-3 relative."""
+
+CLOSED_GAP = 5e-4
+"""A front cut short whose certified gap is at most this is exact (`_Search.closed_front`):
+every plan of the mission is within it of a returned point in every objective, half the
+1e-3 relative resolution that MODEL.md lets `exact: true` claim, and no plan beats a
+returned point by more than that resolution. The caps' corners beside their points
+(`_Search.cap_under`) and a proven sweep's leave the tie step and the model's resolution,
+about 1e-4 to 3e-4."""
 
 PLAN_SECONDS = 10.0
 """The most time `_Search.fly_routes` spends on one plan from the route relaxation."""
@@ -627,8 +722,15 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
 
         explain_infeasibility(instance, time_limit=time_limit)
     evaluated = [(r.objectives, r.plan) for r in search.found.values()]
-    front = Front.from_plans(instance.name, objectives, "exact", search.proven, evaluated,
-                             seconds=time.monotonic() - began)
+    closed = None if search.proven or interrupted else search.closed_front()
+    if closed is not None:  # its points, the hinted plans among them too
+        evaluated = [(values, plan) for values, plan in evaluated + search.hinted
+                     if tuple(values[n] for n in objectives) in closed]
+        log.info("certified gap closed to within %.2g %%: the front is exact",
+                 100 * CLOSED_GAP)
+    front = Front.from_plans(instance.name, objectives, "exact",
+                             search.proven or closed is not None,
+                             evaluated, seconds=time.monotonic() - began)
     corners = search.lower_bound_set().corners
     stats = {"subsolves": search.subsolves, "interrupted": interrupted,
              "resolution": {n: search.solver.mission.resolution(n) for n in objectives},

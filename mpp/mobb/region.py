@@ -17,7 +17,7 @@ the ideal point, leave for plans (in the objectives' own units); `certified_gap`
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
 
@@ -93,6 +93,17 @@ def certified_gap(front: Sequence[Sequence[float]], corners: Sequence[Sequence[f
     return None if value == float("inf") else value
 
 
+def beaten(point: Sequence[float], corners: Sequence[Sequence[float]], margin: float
+           ) -> bool:
+    """Whether the lower bound set leaves room for a plan that dominates ``point`` by
+    more than ``margin`` (relative) in some objective: a corner no worse than it
+    everywhere (up to 1e-6 relative rounding) and more than ``margin`` below it
+    somewhere."""
+    return any(all(c <= p + 1e-6 * abs(p) for c, p in zip(corner, point, strict=True))
+               and any(c < p - margin * abs(p) for c, p in zip(corner, point, strict=True))
+               for corner in corners)
+
+
 def worst_corner(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]]
                  ) -> Sequence[float]:
     """The corner that sets the certified gap of ``front`` (both non-empty): the one
@@ -111,18 +122,19 @@ def first_excess(front: Sequence[Sequence[float]], ideal_first: float) -> float:
 
 
 def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]],
-                step: float, tried: Iterable[float] = (), below: float = math.inf
-                ) -> float | None:
+                cap_under: Callable[[float], float], tried: Iterable[float] = (),
+                below: float = math.inf) -> float | None:
     """Two objectives: the cap b < ``below`` on f2, other than those ``tried``, for
     which a statement "every plan with f2 <= b has f1 >= LB" is expected to lower the
     certified gap the most, or None when no cap is left that could lift the corner that
     sets it.
 
-    The cap lies ``step`` (relative) below a point's f2, above that corner's. LB is predicted
-    as the least f1 of the front's points under the cap, less the relative gap between
-    the front's least f1 and the corners' (the relaxation is expected to be about as far
-    below each part of the front as below its end); the corner splits into (LB, its f2)
-    and (its f1, b), and the cap whose worse part is nearest the front is chosen."""
+    The caps lie just under a point's f2 (``cap_under``), above that corner's. LB is
+    predicted as the least f1 of the front's points under the cap, less the relative gap
+    between the front's least f1 and the corners' (the relaxation is expected to be
+    about as far below each part of the front as below its end); the corner splits into
+    (LB, its f2) and (its f1, b), and the cap whose worse part is nearest the front is
+    chosen."""
     if not front or not corners:
         return None
     worst = worst_corner(front, corners)
@@ -134,7 +146,7 @@ def cap_to_lift(front: Sequence[Sequence[float]], corners: Sequence[Sequence[flo
         return max(min(excess(p, c) for p in front)
                    for c in ((lifted, worst[1]), (worst[0], cap)))
 
-    caps = sorted({p[1] * (1 - step) for p in front if worst[1] < p[1] * (1 - step) < below}
+    caps = sorted({cap for cap in (cap_under(p[1]) for p in front) if worst[1] < cap < below}
                   - set(tried))
     return min(caps, key=expected, default=None)
 

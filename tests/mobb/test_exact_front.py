@@ -8,8 +8,10 @@ from bruteforce import TimingLP, beats, decisions, load, no_worse, pareto, split
 
 import mpp
 import mpp.mobb.epsilon as epsilon
+from mpp.cp.solve import Solver
 from mpp.evaluate import evaluate
 from mpp.mobb import exact_front
+from mpp.mobb.region import certified_gap
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = [
@@ -83,19 +85,28 @@ def test_exact_front_matches_brute_force(name, objectives):
 def test_subsolve_budget_stops_the_search_unproven():
     """With fewer sub-solves than the proof needs (instance 1: three points, a fourth
     solve proves that no point remains; a run cut short spends its last solve on the
-    makespan end: one more) the front is the points found so far, ``exact=False``, each
-    a point of the full front; with enough it is the whole front, proven."""
+    makespan end: one more) the front is the points found so far, each a point of the
+    full front, ``exact=False`` unless the certificate closed (`CLOSED_GAP`), and then
+    every point of the full front is within its gap; with enough it is the whole front,
+    proven."""
     instance = mpp.load(ROOT / "instances" / "1.json")
     objectives = ("distance_nm", "makespan_h")
     full = exact_front(instance, objectives)
     assert full.exact and (len(full), full.stats["subsolves"]) == (3, 4)
     needed = full.stats["subsolves"] + 1
+    unproven = 0
     for budget in range(1, needed):
         cut = exact_front(instance, objectives, max_subsolves=budget)
-        assert not cut.exact and cut.stats["subsolves"] == budget
-        assert 1 <= len(cut) <= budget
+        gap = cut.stats["gap"]
+        assert cut.stats["subsolves"] == budget and 1 <= len(cut) <= budget
+        assert cut.exact == (gap is not None and gap <= epsilon.CLOSED_GAP)
+        unproven += not cut.exact
         assert all(any(no_worse(e, c) and no_worse(c, e) for e in full.points)
                    for c in cut.points)
+        if cut.exact:
+            assert all(any(all(e <= v * (1 + gap) for e, v in zip(c, p, strict=True))
+                           for c in cut.points) for p in full.points)
+    assert unproven, "some budget leaves the front unproven"
     proven = exact_front(instance, objectives, max_subsolves=needed)
     assert proven.exact and proven.points == full.points
     ends = exact_front(instance, objectives, max_subsolves=2)
@@ -134,12 +145,16 @@ def test_makespan_caps_certify_a_front_cut_after_its_two_ends(monkeypatch):
     nothing between the shortest and the fastest plan, so without caps the ideal corner
     leaves a 41 % gap; the route relaxation capped just below the shortest plan's
     makespan proves every faster plan as long as the fastest, and the gap left is the
-    cap's step. Every brute-force point lies within it."""
+    cap's step: the sweep's tie step and the model's resolution, so the front is exact.
+    Every brute-force point lies within it."""
     instance = split_clusters()
     objectives = ("distance_nm", "makespan_h")
     cut = exact_front(instance, objectives, max_subsolves=2)
-    assert not cut.exact and len(cut) == 2
-    assert cut.stats["gap"] <= epsilon.CAP_STEP * 1.01
+    mission = Solver(instance).mission
+    step = epsilon.TIE_TOLERANCE + max(mission.resolution("makespan_h") / p[1]
+                                       for p in cut.points)
+    assert cut.exact and len(cut) == 2
+    assert cut.stats["gap"] <= step * 1.01
     for b in brute_front(instance, objectives):
         assert any(all(e <= v * (1 + cut.stats["gap"]) + 1e-9 for e, v in zip(p, b, strict=True))
                    for p in cut.points)
@@ -313,7 +328,7 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
     class Ladder:
         over = False
 
-        def __init__(self, *args):
+        def __init__(self, *args, **kwargs):
             pass
 
         def climb(self, deadline):
@@ -373,7 +388,8 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     built = []
 
     class Ladder:
-        def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds):
+        def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
+                     then=()):
             built.append((given, best, bounds))
 
         def climb(self, deadline):
@@ -431,3 +447,43 @@ def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monke
     assert limits[0] <= epsilon.FIRST_SOLVE_SHARE * time_limit
     assert limits[1] <= epsilon.EXTREME_SHARE * time_limit
     assert relaxed[0] > (1 - epsilon.FIRST_SOLVE_SHARE - epsilon.EXTREME_SHARE) * time_limit - 5
+
+
+def test_the_sweep_by_levels_walks_the_front_to_its_end(monkeypatch):
+    """Where the levels prove the least distance, `sweep_by_levels` walks the front as
+    the sweep does: each cap lies just under the last point's makespan (`cap_under`),
+    the levels of the generation under it find the next point and prove it, and the
+    certificate closes (`closed_front`) with every brute-force point within its gap.
+    The caps chosen by expected gain and the capped corners' levels are switched off,
+    so the walk alone closes it; without it the front stays open."""
+    import random
+
+    from random_missions import brute, small_mission
+
+    _, instance, decision_sets = small_mission(random.Random("sweep:59"), 400)
+    objectives = ("distance_nm", "makespan_h")
+    truth = brute(instance, decision_sets)
+    assert len(truth.front(objectives)) == 3
+    monkeypatch.setattr(epsilon._Search, "lift_by_makespan", lambda *args: None)
+    monkeypatch.setattr(epsilon._Search, "lift_capped_corner", lambda *args: None)
+
+    def walked(sweep: bool) -> epsilon._Search:
+        search = epsilon._Search(instance, objectives, None,
+                                 hints=[truth.plans["distance_nm"]])
+        if not sweep:
+            monkeypatch.setattr(epsilon._Search, "sweep_by_levels", lambda *args: None)
+        search.extremes()
+        search.relax(None)
+        return search
+
+    search = walked(True)
+    closed = search.closed_front()
+    assert closed is not None
+    gap = certified_gap(closed, search.lower_bound_set().corners)
+    for b in truth.front(objectives):
+        assert any(all(e <= v * (1 + gap) + 1e-9 for e, v in zip(p, b, strict=True))
+                   for p in closed), b
+    caps = sorted(search.caps_relaxed, reverse=True)
+    assert len(caps) >= 2 and all(any(cap == search.cap_under(p[1]) for p in search.known())
+                                  for cap in caps)
+    assert walked(False).closed_front() is None

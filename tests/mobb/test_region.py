@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from mpp.mobb.region import (
     INF,
     LowerBoundSet,
+    beaten,
     cap_to_lift,
     certified_gap,
     first_excess,
@@ -93,6 +94,11 @@ def test_point_bound_by_hand():
     assert point_bound((9, 5), [(10, 4)]) == 9  # the point itself is a plan
 
 
+def STEP(f2: float) -> float:
+    """A cap 1e-3 below a point's f2."""
+    return f2 * (1 - 1e-3)
+
+
 def test_cap_to_lift_balances_the_two_corners_a_cap_leaves():
     """Front (100, 10), (120, 5) against the corner (90, 4): the gap is 1/3, set by
     (120, 5). The front's end is 1/9 above the corners, so capped just below 10 the
@@ -100,13 +106,13 @@ def test_cap_to_lift_balances_the_two_corners_a_cap_leaves():
     and 1/9. Capped just below 5 nothing is expected under the cap: 1/3 stays. The first
     cap is chosen, unless it was tried or is not below ``below``; no cap lies above a
     corner at the front's largest makespan."""
-    assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3) == pytest.approx(9.99)
+    assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], STEP) == pytest.approx(9.99)
     for left in ({"tried": [9.99]}, {"below": 9.99}):
-        assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3,
+        assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], STEP,
                            **left) == pytest.approx(4.995)
-    assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], 1e-3, below=4.995) is None
-    assert cap_to_lift([(100, 10)], [(90, 10)], 1e-3) is None
-    assert cap_to_lift([], [(90, 4)], 1e-3) is None
+    assert cap_to_lift([(100, 10), (120, 5)], [(90, 4)], STEP, below=4.995) is None
+    assert cap_to_lift([(100, 10)], [(90, 10)], STEP) is None
+    assert cap_to_lift([], [(90, 4)], STEP) is None
 
 
 def test_first_excess_by_hand():
@@ -138,3 +144,14 @@ def test_no_makespan_caps_lower_the_gap_below_the_first_excess(front, before, ca
     for cap, least in before + caps:
         lower.cut((None, cap), least)
         assert certified_gap(front, lower.corners) >= first_excess(front, 10) - 1e-12
+
+
+def test_beaten_reads_room_for_a_better_plan_off_the_corners():
+    """A plan that beats (100, 10) by more than 1e-3 somewhere lies above a corner no
+    worse than the point everywhere (up to 1e-6) and more than 1e-3 below it somewhere."""
+    assert beaten((100, 10), [(99, 10)], 1e-3)
+    assert beaten((100, 10), [(100.00001, 9)], 1e-3)  # rounding slack
+    assert not beaten((100, 10), [(99.95, 10)], 1e-3)  # within the margin
+    assert not beaten((100, 10), [(99, 10.5)], 1e-3)  # plans above it are slower
+    assert not beaten((100, 10), [(100, 9.998)], 1e-3)  # the sweep's corner by its point
+    assert not beaten((100, 10), [], 1e-3)
