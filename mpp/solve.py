@@ -150,9 +150,10 @@ def _aim(solver: Solver, front: Front, deadline: float, seed: int) -> Front:
 def merge(exact: Front, heuristic: Front, *more: Front) -> Front:
     """An unproven exact front completed by heuristic ones: the non-dominated points of
     all, each with its provenance (``exact``, or the method of the first front that has
-    it), and the certified gap of the result against the exact run's lower bound set.
-    The method and other stats are ``heuristic``'s."""
-    from mpp.mobb.region import certified_gap
+    it), and the certified gap of the result against the exact run's lower bound set;
+    exact if they close it (`closed_points`: then only the points no plan beats). The
+    method and other stats are ``heuristic``'s."""
+    from mpp.mobb.region import certified_gap, closed_points
 
     found: dict[tuple[float, ...], str] = {}
     evaluated = []
@@ -163,6 +164,11 @@ def merge(exact: Front, heuristic: Front, *more: Front) -> Front:
     merged = Front.from_plans(exact.instance, exact.objectives, f"exact+{heuristic.method}",
                               False, evaluated)
     lower = exact.stats["lower_bounds"]
+    closed = closed_points(merged.points, lower)
+    if closed is not None:
+        merged = Front.from_plans(exact.instance, exact.objectives, merged.method, True,
+                                  [(values, plan) for values, plan in evaluated
+                                   if tuple(values.values()) in closed])
     stats = {**heuristic.stats, "exact_points": len(exact),
              "exact_subsolves": exact.stats["subsolves"],
              "provenance": [found.get(p, heuristic.method) for p in merged.points],

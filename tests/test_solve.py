@@ -22,7 +22,7 @@ from mpp.cli import main
 from mpp.errors import NoPlanError
 from mpp.io import load_front, load_instance
 from mpp.output import MANIFEST, atomic_file, foreign_entries, read_manifest
-from mpp.solve import solve, write_solution
+from mpp.solve import merge, solve, write_solution
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -452,3 +452,24 @@ def test_a_merged_anytime_front_is_not_dominated_by_the_ga_front(name):
         for g in ga.points:
             assert any(all(x <= y * (1 + gap) + 1e-9 for x, y in zip(p, g, strict=True))
                        for p in merged.points)
+
+
+def test_a_merge_that_closes_the_certificate_is_exact():
+    """`merge` marks its front exact when its points close the exact run's lower bound
+    set (`closed_points`): a cut-short front completed by the proven front's points,
+    with the proven front's certificate, is exact and that front; with the cut front's
+    own certificate it stays open."""
+    from dataclasses import replace
+
+    from mpp.model import FrozenMap
+
+    instance = load_instance(ROOT / "instances/1.json")
+    objectives = ("distance_nm", "makespan_h")
+    full = mpp.mobb.exact_front(instance, objectives)
+    cut = mpp.mobb.exact_front(instance, objectives, max_subsolves=1)
+    assert full.exact and not cut.exact
+    assert not merge(cut, full).exact
+    certified = replace(cut, stats=FrozenMap({**cut.stats,
+                                              "lower_bounds": full.stats["lower_bounds"]}))
+    merged = merge(certified, full)
+    assert merged.exact and merged.points == full.points

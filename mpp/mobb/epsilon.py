@@ -32,7 +32,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 
-from mpp.cp.columns import Relaxations, return_by
+from mpp.cp.columns import Duals, Relaxations, return_by
 from mpp.cp.covers import route_plan
 from mpp.cp.fixing import Ladder, Level
 from mpp.cp.floors import SUMMED, floors
@@ -43,11 +43,12 @@ from mpp.errors import MppError
 from mpp.evaluate import evaluate
 from mpp.front import Front, nondominated
 from mpp.mobb.region import (
+    CLOSED_GAP,
     INF,
     LowerBoundSet,
-    beaten,
     cap_to_lift,
     certified_gap,
+    closed_points,
     first_excess,
     inside,
     split,
@@ -450,21 +451,25 @@ class _Search:
                     self.statements) == statements:
                 return  # too few pairs settled: the other caps' would be alike
 
-    def climb_under(self, relaxations: Relaxations, cap: float, deadline: float | None
-                    ) -> bool:
-        """Climb the fixing levels of the route relaxation's generation under makespan
-        ``cap`` (its duals, the cap a bound of every level) over the plans within it,
-        up to the best point known there, until ``deadline``; each level's bound is a
-        statement of the cap. False if that generation left no duals."""
+    def climb_under(self, relaxations: Relaxations, cap: float, deadline: float | None,
+                    duals: Duals | None = None) -> bool:
+        """Climb the fixing levels of ``duals`` (by default the route relaxation's
+        generation's under makespan ``cap``; a looser cap's hold too, as every plan within
+        ``cap`` is within it) over the plans within ``cap`` (a bound of every level), up
+        to the best point known there, until ``deadline``; each level's bound is a
+        statement of the cap. False if there are no such duals."""
         first = self.objectives[0]
         self.caps_laddered.add(cap)
-        duals = relaxations.columns.duals.get((first, return_by(self.solver.mission, cap)))
+        own = duals is None
+        if own:
+            duals = relaxations.columns.duals.get((first, return_by(self.solver.mission, cap)))
         if duals is None:
             return False
         units = self._cap_units(cap)
         best = min((p[0] for p in self.known() if p[1] <= cap), default=math.inf)
         hint, _ = self._hint(first, {"makespan_h": units})
-        self._log_gap(f"the levels under makespan_h <= {cap:.6g} get the time left")
+        self._log_gap(f"the levels {'' if own else 'of the last generation '}under "
+                      f"makespan_h <= {cap:.6g} get the time left")
         ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
                         self.workers, FIXING_MIN_BARRED, {"makespan_h": units},
                         then=("makespan_h",))
@@ -475,35 +480,48 @@ class _Search:
                 break
         return True
 
+    def least_under(self, cap: float) -> float:
+        """The proven least f1 of the plans of makespan at most ``cap``: the ideal's, or
+        a statement's of a cap at least as loose."""
+        return max([self.ideal[0]] + [b for (_, c), b in self.statements
+                                      if c is not None and c >= cap])
+
     def sweep_by_levels(self, relaxations: Relaxations, deadline: float | None) -> None:
-        """Where the least f1 is proven, walk the front as the sweep does, each of its
-        sub-solves done by the route relaxation under the makespan cap just under the
-        last point's (`cap_under`) and the fixing levels of that generation
-        (`climb_under`), which find the next point and prove it; until a step leaves
-        its least f1 unproven, the cap falls below the ideal makespan (no plan is
-        faster) or below every plan known, the certificate closes or ``deadline``. At
-        18 tasks a step takes seconds, where the sweep's CP-SAT sub-solves are cut
-        short after minutes."""
+        """Where the least f1 is proven, walk the front as the sweep does: each step
+        caps the makespan just under the last point's (`cap_under`) and finds the next
+        point, and proves it, by fixing levels under the cap (`climb_under`): first the
+        last capped generation's, for as long as that generation took (consecutive
+        points are often close, and they need no new generation), then, unless those
+        proved it, the route relaxation's generation under the cap and its levels.
+        Until a step leaves its least f1 unproven, the cap falls below the ideal
+        makespan (no plan is faster) or below every plan known, the certificate closes
+        or ``deadline``. At 18 tasks a step takes seconds, where the sweep's CP-SAT
+        sub-solves are cut short after minutes."""
         first = self.objectives[0]
-        cap = math.inf
+        cap, last, took = math.inf, None, 0.0
         while _left(deadline) > 0 and not self.budget_spent() and not self.closed():
-            least = max([self.ideal[0]] + [b for (_, c), b in self.statements
-                                           if c is not None and c >= cap])
-            known = self.known()
+            least, known = self.least_under(cap), self.known()
             if not _attained(known, least, cap):
                 return
             cap = self.cap_under(min(p[1] for p in known
                                      if p[1] <= cap and p[0] <= least * (1 + TIE_TOLERANCE)))
-            if cap < self.ideal[1] or cap in self.caps_relaxed:
-                return
+            if cap < self.ideal[1] or cap in self.caps_relaxed or not any(
+                    p[1] <= cap for p in known):
+                return  # no plan faster, or none known: the levels would have no end
+            if last is not None:
+                stop = time.monotonic() + took
+                self.climb_under(relaxations, cap, stop if deadline is None
+                                 else min(deadline, stop), last)
+                if _attained(self.known(), self.least_under(cap), cap):
+                    continue
             began = time.monotonic()
             bound = relaxations.bound_by_makespan(first, cap, _left(deadline))
+            took = time.monotonic() - began
             log.info("relaxation: %s >= %.6g with makespan_h <= %.6g (%.1f s)",
-                     first, bound, cap, time.monotonic() - began)
+                     first, bound, cap, took)
             self.caps_relaxed.add(cap)
             self.statements.append(((None, cap), bound))
-            if not any(p[1] <= cap for p in self.known()):
-                return  # no plan known under the cap: its levels would have no end
+            last = relaxations.columns.duals.get((first, return_by(self.solver.mission, cap)))
             self.climb_under(relaxations, cap, deadline)
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
@@ -515,7 +533,7 @@ class _Search:
         cap the routes are flown unless a point there attains its bound. The sweep's
         statements there are CP-SAT's bounds of sub-solves cut short, far weaker at 18
         tasks and more."""
-        front = self.closing_front()
+        front = self.known_front()
         while _left(deadline) > 0:
             cap = cap_to_lift(front, self.lower_bound_set().corners, self.cap_under,
                               self.caps_relaxed, self.futile_cap)
@@ -550,16 +568,12 @@ class _Search:
         """Whether the certificate has closed (`closed_front`): nothing is left to prove."""
         return self.closed_front() is not None
 
-    def closed_front(self) -> list[tuple[float, ...]] | None:
-        """The points known that no plan beats by more than MODEL.md's resolution
-        (`beaten`), if their certified gap is at most `CLOSED_GAP`: then they are an
-        exact front (`exact_front`). None otherwise."""
-        corners = self.lower_bound_set().corners
-        points = [p for p in self.closing_front() if not beaten(p, corners, MODEL_RESOLUTION)]
-        gap = certified_gap(points, corners)
-        return points if gap is not None and gap <= CLOSED_GAP else None
+    def closed_front(self) -> list[Sequence[float]] | None:
+        """The points known, if they close the certificate (`closed_points`): an exact
+        front. None otherwise."""
+        return closed_points(self.known_front(), self.lower_bound_set().corners)
 
-    def closing_front(self) -> list[tuple[float, ...]]:
+    def known_front(self) -> list[tuple[float, ...]]:
         """The non-dominated points of the plans found and hinted."""
         known = self.known()
         return [known[k] for k in nondominated(known)]
@@ -611,17 +625,6 @@ def _below(value: int) -> int:
     1e-3 tolerance, and the loop does not walk a near-continuum of such points."""
     return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
-
-MODEL_RESOLUTION = 1e-3
-"""MODEL.md: `exact: true` holds up to the solver's resolution, at most 1e-3 relative."""
-
-CLOSED_GAP = 5e-4
-"""A front cut short whose certified gap is at most this is exact (`_Search.closed_front`):
-every plan of the mission is within it of a returned point in every objective, half the
-1e-3 relative resolution that MODEL.md lets `exact: true` claim, and no plan beats a
-returned point by more than that resolution. The caps' corners beside their points
-(`_Search.cap_under`) and a proven sweep's leave the tie step and the model's resolution,
-about 1e-4 to 3e-4."""
 
 PLAN_SECONDS = 10.0
 """The most time `_Search.fly_routes` spends on one plan from the route relaxation."""

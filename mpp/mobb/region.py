@@ -104,6 +104,27 @@ def beaten(point: Sequence[float], corners: Sequence[Sequence[float]], margin: f
                for corner in corners)
 
 
+MODEL_RESOLUTION = 1e-3
+"""MODEL.md: `exact: true` holds up to the solver's resolution, at most 1e-3 relative."""
+
+CLOSED_GAP = 5e-4
+"""A front whose certified gap is at most this is exact (`closed_points`): every plan of
+the mission is within it of a returned point in every objective, half the 1e-3 relative
+resolution that MODEL.md lets `exact: true` claim, and no plan beats a returned point by
+more than that resolution. A proven sweep's corners, and the makespan caps' beside their
+points, leave the tie step and the model's resolution, about 1e-4 to 3e-4."""
+
+
+def closed_points(points: Sequence[Sequence[float]], corners: Sequence[Sequence[float]]
+                  ) -> list[Sequence[float]] | None:
+    """The ``points`` that no plan beats by more than `MODEL_RESOLUTION` (`beaten`), if
+    their certified gap is at most `CLOSED_GAP`: then they are an exact front. None
+    otherwise."""
+    kept = [p for p in points if not beaten(p, corners, MODEL_RESOLUTION)]
+    gap = certified_gap(kept, corners)
+    return kept if gap is not None and gap <= CLOSED_GAP else None
+
+
 def worst_corner(front: Sequence[Sequence[float]], corners: Sequence[Sequence[float]]
                  ) -> Sequence[float]:
     """The corner that sets the certified gap of ``front`` (both non-empty): the one
