@@ -118,7 +118,9 @@ class _Search:
     futile_cap: float = math.inf
     """The least cap whose relaxation bound lifted nothing: looser ones cannot."""
     caps_laddered: set[float] = field(default_factory=set)
-    """The caps whose fixing levels have climbed (`lift_capped_corner`)."""
+    """The caps whose fixing levels have climbed (`climb_under`)."""
+    capped_seconds: float = 0.0
+    """How long the last generation under a makespan cap took."""
 
     def __post_init__(self) -> None:
         self.solver = self.given or Solver(self.instance)
@@ -327,10 +329,8 @@ class _Search:
             ladder = self.ladder(relaxations)
             if ladder is not None:
                 self.lift_by_fixing(ladder, stop)
-        if capped and _attained(self.known(), self.ideal[0]):
-            self.sweep_by_levels(relaxations, deadline)
-        first_round = True
-        while capped and _left(deadline) > 0 and not self.closed():
+        rounds, first_round = capped, True
+        while rounds and _left(deadline) > 0 and not self.closed():
             before = self._progress()
             self.lift_by_makespan(relaxations, deadline)
             if not first_round and self._progress() == before:
@@ -344,7 +344,9 @@ class _Search:
                 self.lift_capped_corner(relaxations, deadline)
             # the levels' plans open new caps, their bounds leave new corners: again,
             # until a round proves and finds nothing
-            capped = self._progress() != before
+            rounds = self._progress() != before
+        if capped and _attained(self.known(), self.ideal[0]):
+            self.close_by_levels(relaxations, deadline)
 
     def _progress(self) -> tuple:
         """What the certificate's rounds change: the statements, the ideal point and
@@ -486,43 +488,60 @@ class _Search:
         return max([self.ideal[0]] + [b for (_, c), b in self.statements
                                       if c is not None and c >= cap])
 
-    def sweep_by_levels(self, relaxations: Relaxations, deadline: float | None) -> None:
-        """Where the least f1 is proven, walk the front as the sweep does: each step
-        caps the makespan just under the last point's (`cap_under`) and finds the next
-        point, and proves it, by fixing levels under the cap (`climb_under`): first the
-        last capped generation's, for as long as that generation took (consecutive
-        points are often close, and they need no new generation), then, unless those
-        proved it, the route relaxation's generation under the cap and its levels.
-        Until a step leaves its least f1 unproven, the cap falls below the ideal
-        makespan (no plan is faster) or below every plan known, the certificate closes
-        or ``deadline``. At 18 tasks a step takes seconds, where the sweep's CP-SAT
-        sub-solves are cut short after minutes."""
-        first = self.objectives[0]
-        cap, last, took = math.inf, None, 0.0
+    def close_by_levels(self, relaxations: Relaxations, deadline: float | None) -> None:
+        """Where the least f1 is proven, close the certificate as the sweep would: at
+        the corner that sets the gap, the cap just under a point's makespan (the sweep's
+        step, `cap_under`) expected to lower it most (`cap_to_lift`), and the least f1
+        under it found and proven by fixing levels (`climb_under`). First those of the
+        tightest generation under a looser cap, for as long as the last capped
+        generation took (its duals hold for the plans within this cap, and the least f1
+        under it is often close to that generation's), then, unless they proved it, the
+        generation under the cap and its levels. Until a cap's least f1 is left
+        unproven, no cap is left, the certificate closes or ``deadline``. At 18 tasks a
+        step takes seconds, where the sweep's CP-SAT sub-solves are cut short after
+        minutes; it closes the corners that the caps at `CAP_STEP` leave beside their
+        points."""
         while _left(deadline) > 0 and not self.budget_spent() and not self.closed():
-            least, known = self.least_under(cap), self.known()
-            if not _attained(known, least, cap):
+            known = self.known()
+            cap = cap_to_lift(self.known_front(), self.lower_bound_set().corners,
+                              self.cap_under, self.caps_laddered)
+            if cap is None:
                 return
-            cap = self.cap_under(min(p[1] for p in known
-                                     if p[1] <= cap and p[0] <= least * (1 + TIE_TOLERANCE)))
-            if cap < self.ideal[1] or cap in self.caps_relaxed or not any(
-                    p[1] <= cap for p in known):
-                return  # no plan faster, or none known: the levels would have no end
-            if last is not None:
-                stop = time.monotonic() + took
+            if cap < self.ideal[1] or not any(p[1] <= cap for p in known):
+                self.caps_laddered.add(cap)  # no plan is faster, or none is known: the
+                continue  # levels would have no end
+            looser = self._tightest_duals(relaxations, cap)
+            if looser is not None:
+                stop = time.monotonic() + self.capped_seconds
                 self.climb_under(relaxations, cap, stop if deadline is None
-                                 else min(deadline, stop), last)
+                                 else min(deadline, stop), looser)
                 if _attained(self.known(), self.least_under(cap), cap):
                     continue
-            began = time.monotonic()
-            bound = relaxations.bound_by_makespan(first, cap, _left(deadline))
-            took = time.monotonic() - began
-            log.info("relaxation: %s >= %.6g with makespan_h <= %.6g (%.1f s)",
-                     first, bound, cap, took)
-            self.caps_relaxed.add(cap)
-            self.statements.append(((None, cap), bound))
-            last = relaxations.columns.duals.get((first, return_by(self.solver.mission, cap)))
+            self._relax_under(relaxations, cap, deadline)
             self.climb_under(relaxations, cap, deadline)
+            if not _attained(self.known(), self.least_under(cap), cap):
+                return
+
+    def _tightest_duals(self, relaxations: Relaxations, cap: float) -> Duals | None:
+        """The duals of the tightest generation whose return cap keeps every plan of
+        makespan at most ``cap``, if any."""
+        back_by = return_by(self.solver.mission, cap)
+        looser = [b for name, b in relaxations.columns.duals
+                  if name == self.objectives[0] and b is not None and b >= back_by]
+        return relaxations.columns.duals[self.objectives[0], min(looser)] if looser else None
+
+    def _relax_under(self, relaxations: Relaxations, cap: float, deadline: float | None
+                     ) -> float:
+        """The route relaxation's statement "every plan of makespan at most ``cap`` has
+        f1 >= LB", logged and kept; LB."""
+        began = time.monotonic()
+        first = relaxations.bound_by_makespan(self.objectives[0], cap, _left(deadline))
+        self.capped_seconds = time.monotonic() - began
+        log.info("relaxation: %s >= %.6g with makespan_h <= %.6g (%.1f s)",
+                 self.objectives[0], first, cap, self.capped_seconds)
+        self.caps_relaxed.add(cap)
+        self.statements.append(((None, cap), first))
+        return first
 
     def lift_by_makespan(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Statements "every plan of makespan at most b has f1 >= LB" from the route
@@ -535,19 +554,15 @@ class _Search:
         tasks and more."""
         front = self.known_front()
         while _left(deadline) > 0:
-            cap = cap_to_lift(front, self.lower_bound_set().corners, self.cap_under,
-                              self.caps_relaxed, self.futile_cap)
+            cap = cap_to_lift(front, self.lower_bound_set().corners,
+                              lambda makespan: makespan * (1 - CAP_STEP), self.caps_relaxed,
+                              self.futile_cap)
             if cap is None or self.closed():
                 return
-            self.caps_relaxed.add(cap)
-            began = time.monotonic()
-            first = relaxations.bound_by_makespan(self.objectives[0], cap, _left(deadline))
-            log.info("relaxation: %s >= %.6g with makespan_h <= %.6g (%.1f s)",
-                     self.objectives[0], first, cap, time.monotonic() - began)
+            first = self._relax_under(relaxations, cap, deadline)
             if first <= self.ideal[0]:
                 self.futile_cap = cap
-            self.statements.append(((None, cap), first))
-            if _attained(front, first, cap):
+            if _attained(front, first, cap, CAP_STEP):
                 continue
             units = self._cap_units(cap)
             if (point := self.fly_routes(relaxations, {"makespan_h": units}, deadline)):
@@ -597,12 +612,12 @@ class _Search:
         return lower
 
 
-def _attained(points: Sequence[Sequence[float]], first: float, cap: float = math.inf
-              ) -> bool:
-    """Whether some point with f2 <= ``cap`` has f1 within the tie step (`TIE_TOLERANCE`)
-    of the bound ``first``: no plan flown or level solved there could lower the gap by
-    more than that."""
-    return any(p[0] <= first * (1 + TIE_TOLERANCE) and (len(p) < 2 or p[1] <= cap)
+def _attained(points: Sequence[Sequence[float]], first: float, cap: float = math.inf,
+              tolerance: float = TIE_TOLERANCE) -> bool:
+    """Whether some point with f2 <= ``cap`` has f1 within ``tolerance`` (relative; the
+    tie step by default) of the bound ``first``: no plan flown or level solved there
+    could lower the gap by more than that."""
+    return any(p[0] <= first * (1 + tolerance) and (len(p) < 2 or p[1] <= cap)
                for p in points)
 
 
@@ -625,6 +640,17 @@ def _below(value: int) -> int:
     1e-3 tolerance, and the loop does not walk a near-continuum of such points."""
     return value - max(1, int(TIE_TOLERANCE * abs(value)))
 
+
+CAP_STEP = 1e-3
+"""How far below a point's makespan (relative) `_Search.lift_by_makespan` caps it, and
+how near a point under a cap must be to its bound for no plan to be flown there: its
+caps lift the certified gap anytime, and a step this large makes each cap's plan, and
+its bound, gain on the point (on t25_s3, caps at the sweep's step, 2.4e-4 below a point,
+flew plans 0.14 % faster each, and bounded the plans of its fastest point's cap by
+5102.35 NM against 5114.13 with this step; one run each, within the run-to-run spread,
+but nothing gained by the smaller step anytime). It leaves corners this far
+from their points: the certificate closes through the sweep by levels, whose caps lie at
+the sweep's step (`_Search.cap_under`)."""
 
 PLAN_SECONDS = 10.0
 """The most time `_Search.fly_routes` spends on one plan from the route relaxation."""

@@ -8,7 +8,6 @@ from bruteforce import TimingLP, beats, decisions, load, no_worse, pareto, split
 
 import mpp
 import mpp.mobb.epsilon as epsilon
-from mpp.cp.solve import Solver
 from mpp.evaluate import evaluate
 from mpp.mobb import exact_front
 from mpp.mobb.region import certified_gap
@@ -145,16 +144,12 @@ def test_makespan_caps_certify_a_front_cut_after_its_two_ends(monkeypatch):
     nothing between the shortest and the fastest plan, so without caps the ideal corner
     leaves a 41 % gap; the route relaxation capped just below the shortest plan's
     makespan proves every faster plan as long as the fastest, and the gap left is the
-    cap's step: the sweep's tie step and the model's resolution, so the front is exact.
-    Every brute-force point lies within it."""
+    cap's step. Every brute-force point lies within it."""
     instance = split_clusters()
     objectives = ("distance_nm", "makespan_h")
     cut = exact_front(instance, objectives, max_subsolves=2)
-    mission = Solver(instance).mission
-    step = epsilon.TIE_TOLERANCE + max(mission.resolution("makespan_h") / p[1]
-                                       for p in cut.points)
-    assert cut.exact and len(cut) == 2
-    assert cut.stats["gap"] <= step * 1.01
+    assert not cut.exact and len(cut) == 2
+    assert cut.stats["gap"] <= epsilon.CAP_STEP * 1.01
     for b in brute_front(instance, objectives):
         assert any(all(e <= v * (1 + cut.stats["gap"]) + 1e-9 for e, v in zip(p, b, strict=True))
                    for p in cut.points)
@@ -449,13 +444,13 @@ def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monke
     assert relaxed[0] > (1 - epsilon.FIRST_SOLVE_SHARE - epsilon.EXTREME_SHARE) * time_limit - 5
 
 
-def test_the_sweep_by_levels_walks_the_front_to_its_end(monkeypatch):
-    """Where the levels prove the least distance, `sweep_by_levels` walks the front as
-    the sweep does: each cap lies just under the last point's makespan (`cap_under`),
-    the levels of the generation under it find the next point and prove it, and the
-    certificate closes (`closed_front`) with every brute-force point within its gap.
-    The caps chosen by expected gain and the capped corners' levels are switched off,
-    so the walk alone closes it; without it the front stays open."""
+def test_closing_by_levels_walks_the_front_to_its_end(monkeypatch):
+    """Where the levels prove the least distance, `close_by_levels` closes the
+    certificate as the sweep would: each cap lies just under a point's makespan
+    (`cap_under`), the levels under it find the least distance there and prove it, and
+    the certificate closes (`closed_front`) with every brute-force point within its
+    gap. The caps at `CAP_STEP` and the capped corners' levels are switched off, so
+    these levels alone close it; without them the front stays open."""
     import random
 
     from random_missions import brute, small_mission
@@ -467,23 +462,23 @@ def test_the_sweep_by_levels_walks_the_front_to_its_end(monkeypatch):
     monkeypatch.setattr(epsilon._Search, "lift_by_makespan", lambda *args: None)
     monkeypatch.setattr(epsilon._Search, "lift_capped_corner", lambda *args: None)
 
-    def walked(sweep: bool) -> epsilon._Search:
+    def closing(close: bool) -> epsilon._Search:
         search = epsilon._Search(instance, objectives, None,
                                  hints=[truth.plans["distance_nm"]])
-        if not sweep:
-            monkeypatch.setattr(epsilon._Search, "sweep_by_levels", lambda *args: None)
+        if not close:
+            monkeypatch.setattr(epsilon._Search, "close_by_levels", lambda *args: None)
         search.extremes()
         search.relax(None)
         return search
 
-    search = walked(True)
+    search = closing(True)
     closed = search.closed_front()
     assert closed is not None
     gap = certified_gap(closed, search.lower_bound_set().corners)
     for b in truth.front(objectives):
         assert any(all(e <= v * (1 + gap) + 1e-9 for e, v in zip(p, b, strict=True))
                    for p in closed), b
-    caps = sorted(search.caps_relaxed, reverse=True)
+    caps = search.caps_laddered
     assert len(caps) >= 2 and all(any(cap == search.cap_under(p[1]) for p in search.known())
                                   for cap in caps)
-    assert walked(False).closed_front() is None
+    assert closing(False).closed_front() is None
