@@ -307,7 +307,9 @@ class _Search:
         where it is there after the caps, the levels go on with the time they left, and
         elsewhere the levels under the caps lift the corners the caps left
         (`lift_capped_corner`). The caps and those levels go in rounds until a round
-        proves and finds nothing, or the certificate closes (`closed`)."""
+        proves and finds nothing, or the certificate closes (`closed`); then, where the
+        least f1 is proven, the levels under caps at the sweep's step close it
+        (`close_by_levels`)."""
         plans = [r.plan for r in self.found.values() if r.plan is not None] + list(self.hints)
         relaxations = Relaxations(self.solver.mission, plans)
         began = time.monotonic()
@@ -649,7 +651,7 @@ its bound, gain on the point (on t25_s3, caps at the sweep's step, 2.4e-4 below 
 flew plans 0.14 % faster each, and bounded the plans of its fastest point's cap by
 5102.35 NM against 5114.13 with this step; one run each, within the run-to-run spread,
 but nothing gained by the smaller step anytime). It leaves corners this far
-from their points: the certificate closes through the sweep by levels, whose caps lie at
+from their points: the certificate closes through `_Search.close_by_levels`, whose caps lie at
 the sweep's step (`_Search.cap_under`)."""
 
 PLAN_SECONDS = 10.0
