@@ -114,7 +114,7 @@ def solve(instance: Instance, objectives: Sequence[str] = ("distance_nm", "makes
                                     time_limit=rest, initial=seeds)
     if exact is not None:
         merged = merge(exact, front)
-        if solver is not None:
+        if solver is not None and not merged.exact:
             merged = merge(exact, front, _aim(solver, merged, started + time_limit, seed))
         front = merged
     return _found(replace(front, seconds=_since(started)), time_limit)

@@ -128,7 +128,8 @@ class _Search:
         self.f1_gap = gap_limit(self.solver.mission, self.objectives[0])
         low = floors(self.solver.mission)  # the certificate's ideal point before any solve
         self.ideal = [low[n] for n in self.objectives]
-        self.hinted = [(evaluate(self.instance, p).objectives, p) for p in self.hints]
+        verdicts = [(evaluate(self.instance, p), p) for p in self.hints]
+        self.hinted = [(v.objectives, p) for v, p in verdicts if v.feasible]
 
     # ------------------------------------------------------------------ solves
     def budget_spent(self) -> bool:
@@ -461,9 +462,12 @@ class _Search:
         generation's under makespan ``cap``; a looser cap's hold too, as every plan within
         ``cap`` is within it) over the plans within ``cap`` (a bound of every level), up
         to the best point known there, until ``deadline``; each level's bound is a
-        statement of the cap. False if there are no such duals."""
+        statement of the cap. False if there are no such duals, or no plan is known
+        within the cap (the levels would have no top, and no end)."""
         first = self.objectives[0]
         self.caps_laddered.add(cap)
+        if not self._known_under(cap):
+            return False
         own = duals is None
         if own:
             duals = relaxations.columns.duals.get((first, return_by(self.solver.mission, cap)))
@@ -483,6 +487,10 @@ class _Search:
             if self.budget_spent():
                 break
         return True
+
+    def _known_under(self, cap: float) -> bool:
+        """Whether a plan of makespan at most ``cap`` is known."""
+        return any(p[1] <= cap for p in self.known())
 
     def least_under(self, cap: float) -> float:
         """The proven least f1 of the plans of makespan at most ``cap``: the ideal's, or
@@ -504,12 +512,11 @@ class _Search:
         minutes; it closes the corners that the caps at `CAP_STEP` leave beside their
         points."""
         while _left(deadline) > 0 and not self.budget_spent() and not self.closed():
-            known = self.known()
             cap = cap_to_lift(self.known_front(), self.lower_bound_set().corners,
                               self.cap_under, self.caps_laddered)
             if cap is None:
                 return
-            if cap < self.ideal[1] or not any(p[1] <= cap for p in known):
+            if cap < self.ideal[1] or not self._known_under(cap):
                 self.caps_laddered.add(cap)  # no plan is faster, or none is known: the
                 continue  # levels would have no end
             looser = self._tightest_duals(relaxations, cap)
@@ -764,6 +771,7 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
                              evaluated, seconds=time.monotonic() - began)
     corners = search.lower_bound_set().corners
     stats = {"subsolves": search.subsolves, "interrupted": interrupted,
+             "exact_by": "sweep" if search.proven else "certificate" if closed else None,
              "resolution": {n: search.solver.mission.resolution(n) for n in objectives},
              "lower_bounds": [list(c) for c in corners],
              "gap": certified_gap(front.points, corners)}

@@ -11,6 +11,7 @@ import mpp.mobb.epsilon as epsilon
 from mpp.evaluate import evaluate
 from mpp.mobb import exact_front
 from mpp.mobb.region import certified_gap
+from mpp.model import OBJECTIVES
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = [
@@ -449,8 +450,10 @@ def test_closing_by_levels_walks_the_front_to_its_end(monkeypatch):
     certificate as the sweep would: each cap lies just under a point's makespan
     (`cap_under`), the levels under it find the least distance there and prove it, and
     the certificate closes (`closed_front`) with every brute-force point within its
-    gap. The caps at `CAP_STEP` and the capped corners' levels are switched off, so
-    these levels alone close it; without them the front stays open."""
+    gap, every statement below every brute-force plan within its cap, and no closed
+    point beaten by a brute-force plan. The caps at `CAP_STEP` and the capped corners'
+    levels are switched off, so these levels alone close it; without them the front
+    stays open."""
     import random
 
     from random_missions import brute, small_mission
@@ -478,7 +481,11 @@ def test_closing_by_levels_walks_the_front_to_its_end(monkeypatch):
     for b in truth.front(objectives):
         assert any(all(e <= v * (1 + gap) + 1e-9 for e, v in zip(p, b, strict=True))
                    for p in closed), b
-    caps = search.caps_laddered
-    assert len(caps) >= 2 and all(any(cap == search.cap_under(p[1]) for p in search.known())
-                                  for cap in caps)
+    plans = [(v[OBJECTIVES.index("distance_nm")], v[OBJECTIVES.index("makespan_h")])
+             for v in truth.vectors]
+    for (_, cap), least in search.statements:  # each statement holds for every plan
+        within = [d for d, m in plans if cap is None or m <= cap]
+        assert least <= min(within, default=math.inf) + 1e-9
+    assert not any(beats(b, p) for b in plans for p in closed)  # MODEL.md's second claim
+    assert len(search.caps_laddered) >= 2
     assert closing(False).closed_front() is None
