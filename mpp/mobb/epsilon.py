@@ -466,7 +466,8 @@ class _Search:
         within the cap (the levels would have no top, and no end)."""
         first = self.objectives[0]
         self.caps_laddered.add(cap)
-        if not self._known_under(cap):
+        best = self._best_under(cap)
+        if math.isinf(best):
             return False
         own = duals is None
         if own:
@@ -474,10 +475,9 @@ class _Search:
         if duals is None:
             return False
         units = self._cap_units(cap)
-        best = min((p[0] for p in self.known() if p[1] <= cap), default=math.inf)
         hint, _ = self._hint(first, {"makespan_h": units})
-        self._log_gap(f"the levels {'' if own else 'of the last generation '}under "
-                      f"makespan_h <= {cap:.6g} get the time left")
+        whose = "" if own else "of a looser cap's generation "
+        self._log_gap(f"the levels {whose}under makespan_h <= {cap:.6g} get the time left")
         ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
                         self.workers, FIXING_MIN_BARRED, {"makespan_h": units},
                         then=("makespan_h",))
@@ -488,9 +488,9 @@ class _Search:
                 break
         return True
 
-    def _known_under(self, cap: float) -> bool:
-        """Whether a plan of makespan at most ``cap`` is known."""
-        return any(p[1] <= cap for p in self.known())
+    def _best_under(self, cap: float) -> float:
+        """The least f1 of the plans known of makespan at most ``cap`` (inf: none)."""
+        return min((p[0] for p in self.known() if p[1] <= cap), default=math.inf)
 
     def least_under(self, cap: float) -> float:
         """The proven least f1 of the plans of makespan at most ``cap``: the ideal's, or
@@ -516,7 +516,7 @@ class _Search:
                               self.cap_under, self.caps_laddered)
             if cap is None:
                 return
-            if cap < self.ideal[1] or not self._known_under(cap):
+            if cap < self.ideal[1] or math.isinf(self._best_under(cap)):
                 self.caps_laddered.add(cap)  # no plan is faster, or none is known: the
                 continue  # levels would have no end
             looser = self._tightest_duals(relaxations, cap)
