@@ -5,10 +5,13 @@ For each of ``--n`` missions drawn by ``tests/random_missions.py`` (mission k fr
 (status OPTIMAL, plan passes `evaluate`, value within 1e-6 relative + 1e-9, bound not
 above the optimum), the brute-force fronts of two objective pairs (and, on every fourth
 mission, of the distance/makespan/fuel triple) against `mpp.exact_front` (1e-3
-relative, as tests/mobb/test_exact_front.py), and infeasibility both ways. Every
+relative, as tests/mobb/test_exact_front.py), and infeasibility both ways. With
+``--budgets``, each front is also cut after that many sub-solves: the certificate's path
+(relaxations, fixing levels, makespan caps), whose front must be the brute force's
+where it says it is exact, and otherwise within its certified gap of it. Every
 mismatching mission is written to ``--out``/<k>.json with both answers.
 
-    python scripts/crosscheck.py --n 200 --seed 1 [--minutes 35]
+    python scripts/crosscheck.py --n 200 --seed 1 [--minutes 35] [--budgets 1,2,3]
     python scripts/crosscheck.py --minimise /tmp/crosscheck/17.json   # smallest repro
 
 ``--minimise`` greedily deletes UAVs, tasks, GCSs, NFZs, dependencies and per-UAV
@@ -24,6 +27,7 @@ import json
 import random
 import sys
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
@@ -50,7 +54,8 @@ def fronts_for(k: int) -> list[tuple[str, ...]]:
     return [PAIRS[0], PAIRS[1 + k % 2]] + ([TRIPLE] if k % 4 == 0 else [])
 
 
-def check_mission(k: int, seed: str, limit: int, fronts: bool) -> dict:
+def check_mission(k: int, seed: str, limit: int, fronts: bool,
+                  budgets: Sequence[int] = ()) -> dict:
     rng = random.Random(f"{seed}:{k}")
     data, instance, decision_sets = small_mission(rng, limit)
     began = time.perf_counter()
@@ -60,6 +65,9 @@ def check_mission(k: int, seed: str, limit: int, fronts: bool) -> dict:
     if fronts:
         for objectives in fronts_for(k):
             problems += check_front(instance, reference, objectives)
+            for budget in budgets:
+                problems += check_front(instance, reference, objectives,
+                                        max_subsolves=budget)
     if reference.suspicious:
         problems.append({"check": "brute", "why": "brute force disagrees with evaluate",
                          "details": reference.suspicious[:10]})
@@ -89,8 +97,9 @@ def problems_of(data: dict, checks: list[dict], limit: int) -> list[dict] | None
     objectives = sorted({p["objective"] for p in checks if p["check"] == "optimum"})
     if objectives:
         out += check_optima(instance, reference, objectives)
-    for pair in {tuple(p["objectives"]) for p in checks if p["check"] == "front"}:
-        out += check_front(instance, reference, pair)
+    for pair, budget in {(tuple(p["objectives"]), p.get("max_subsolves"))
+                         for p in checks if p["check"] == "front"}:
+        out += check_front(instance, reference, pair, max_subsolves=budget)
     return out
 
 
@@ -144,6 +153,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int, default=5000, help="max decision sets per mission")
     ap.add_argument("--minutes", type=float, default=None, help="stop after this long")
     ap.add_argument("--no-fronts", action="store_true")
+    ap.add_argument("--budgets", default="", help="also cut each front after these "
+                    "numbers of sub-solves (comma-separated)")
     ap.add_argument("--out", default="/tmp/crosscheck")
     ap.add_argument("--minimise", metavar="JSON", help="shrink a mismatch file's mission")
     args = ap.parse_args(argv)
@@ -158,6 +169,7 @@ def main(argv: list[str] | None = None) -> int:
             print({k: v for k, v in p.items() if not k.endswith("_plan")})
         print(f"written to {target}")
         return 0
+    budgets = [int(b) for b in args.budgets.split(",") if b.strip()]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     began = time.monotonic()
@@ -166,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.minutes is not None and time.monotonic() - began > 60 * args.minutes:
             print(f"time is up after {checked} missions")
             break
-        res = check_mission(k, args.seed, args.limit, not args.no_fronts)
+        res = check_mission(k, args.seed, args.limit, not args.no_fronts, budgets)
         checked += 1
         feasible += res["feasible"]
         tag = "ok"

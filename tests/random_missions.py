@@ -348,16 +348,22 @@ def check_optima(instance: Instance, reference: Brute, objectives: Sequence[str]
 
 
 def check_front(instance: Instance, reference: Brute, objectives: Sequence[str], *,
-                time_limit: float | None = 300.0, workers: int | None = None) -> list[dict]:
+                time_limit: float | None = 300.0, workers: int | None = None,
+                max_subsolves: int | None = None) -> list[dict]:
     """`mpp.exact_front` against the brute-force front (tests/mobb/test_exact_front.py's
-    rule): every brute point matched, no exact point beaten, every point `evaluate`'s."""
+    rule): every point `evaluate`'s, and, for a front that says it is exact, every brute
+    point matched and no point beaten. Without ``max_subsolves`` the front must be
+    exact; with it (a proof cut short, the certificate's path), a front that is not must
+    have a certified gap that bounds every brute point's distance to its points."""
     from mpp.mobb import exact_front
 
     objectives = tuple(objectives)
     brute_pts = reference.front(objectives)
-    base = {"check": "front", "objectives": list(objectives), "brute": brute_pts}
+    base = {"check": "front", "objectives": list(objectives), "brute": brute_pts,
+            "max_subsolves": max_subsolves}
     try:
-        front = exact_front(instance, objectives, time_limit=time_limit, workers=workers)
+        front = exact_front(instance, objectives, time_limit=time_limit, workers=workers,
+                            max_subsolves=max_subsolves)
     except InfeasibleError as exc:
         if brute_pts:
             return [{**base, "solver": f"InfeasibleError: {exc}"}]
@@ -367,8 +373,17 @@ def check_front(instance: Instance, reference: Brute, objectives: Sequence[str],
     if not brute_pts:
         return [{**base, "why": "solver found points, brute force found none"}] if points else []
     problems = []
+    for point, plan in zip(front.points, front.plans, strict=True):
+        verdict = evaluate(instance, plan)
+        if not verdict.feasible or tuple(point) != tuple(
+                verdict.objectives[n] for n in objectives):
+            problems.append({**base, "why": "front point not evaluate's", "point": list(point)})
     if not front.exact:
-        problems.append({**base, "why": "front not proven exact"})
+        if max_subsolves is None:
+            problems.append({**base, "why": "front not proven exact"})
+        else:
+            problems += _gap_problems(front, brute_pts, base)
+        return problems
     missed = [b for b in brute_pts if not any(no_worse(e, b) for e in front.points)]
     if missed:
         problems.append({**base, "why": "missed brute-force points", "missed": missed})
@@ -376,9 +391,17 @@ def check_front(instance: Instance, reference: Brute, objectives: Sequence[str],
     if beaten:
         problems.append({**base, "why": "exact points dominated by brute force",
                          "beaten": [list(e) for e in beaten]})
-    for point, plan in zip(front.points, front.plans, strict=True):
-        verdict = evaluate(instance, plan)
-        if not verdict.feasible or tuple(point) != tuple(
-                verdict.objectives[n] for n in objectives):
-            problems.append({**base, "why": "front point not evaluate's", "point": list(point)})
     return problems
+
+
+def _gap_problems(front, brute_pts: Sequence[Sequence[float]], base: dict) -> list[dict]:
+    """The brute points farther from every point of a front cut short than its certified
+    gap says (relative, in every objective): the gap's promise broken."""
+    gap = front.stats["gap"]
+    if gap is None:  # nothing certified
+        return []
+    far = [b for b in brute_pts
+           if not any(all(e <= v + gap * abs(v) + 1e-9 * max(1.0, abs(v))
+                          for e, v in zip(p, b, strict=True)) for p in front.points)]
+    return [{**base, "why": "brute-force points beyond the certified gap", "gap": gap,
+             "far": far}] if far else []

@@ -437,7 +437,8 @@ class _Search:
         (its makespan at most the cap, its f1 at least the statement's bound: left by
         that statement, or by the ideal point where the caps' bounds are below it),
         raise that statement's bound by the fixing levels under the least such cap
-        (`climb_under`), until ``deadline``; then the next such corner, while the corner
+        (`climb_under`), or under the sweep's cap of the point it lies under
+        (`_sweep_cap`), until ``deadline``; then the next such corner, while the corner
         moves and a ladder climbs (on t25_s3 each skipped ladder cost 7-37 s of pairs'
         bounds)."""
         while _left(deadline) > 0 and not self.budget_spent() and not self.closed():
@@ -451,10 +452,28 @@ class _Search:
                     and bound <= worst[0] * (1 + 1e-9)]
             if not caps:
                 return
+            cap = self._sweep_cap(min(caps))
+            if cap in self.caps_laddered:  # its ladder has climbed: its statements hold
+                self.caps_laddered.add(min(caps))
+                continue
+            self.caps_laddered.add(min(caps))
+            if cap != min(caps) and cap not in self.caps_relaxed:
+                self._relax_under(relaxations, cap, deadline)
             statements = len(self.statements)
-            if self.climb_under(relaxations, min(caps), deadline) and len(
+            if self.climb_under(relaxations, cap, deadline) and len(
                     self.statements) == statements:
                 return  # too few pairs settled: the other caps' would be alike
+
+    def _sweep_cap(self, cap: float) -> float:
+        """The sweep's cap (`cap_under`) of the fastest point known above ``cap``, if it
+        is no tighter, else ``cap``: a statement there covers every plan within ``cap``,
+        and it is the one that closes the certificate (`close_by_levels`), which
+        otherwise climbs that cap's ladder again (t18_s1: the caps at `CAP_STEP` and
+        their levels left every corner that far from its point, and each ladder at
+        the sweep's step took 30-40 s more)."""
+        above = [p[1] for p in self.known() if p[1] > cap]
+        looser = self.cap_under(min(above)) if above else cap
+        return max(cap, looser)
 
     def climb_under(self, relaxations: Relaxations, cap: float, deadline: float | None,
                     duals: Duals | None = None) -> bool:

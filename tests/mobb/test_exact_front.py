@@ -409,6 +409,66 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     assert len(built) == 1
 
 
+def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
+    """Two points, the shortest (dA, mA) and the fastest (dB, mB), and a statement at
+    `CAP_STEP` under mA that holds the worst corner: `lift_capped_corner` relaxes and
+    climbs under the sweep's cap of mA instead (`cap_under`, looser, the one the closing
+    needs: its statement covers every plan within the tighter cap too), with that cap's
+    generation's duals, up to dB, and the tighter cap counts as climbed, so neither
+    ladder is climbed again. The relaxation and the ladder are recording stand-ins."""
+    import random
+    import time
+    from types import SimpleNamespace
+
+    from random_missions import brute, small_mission
+
+    from mpp.cp.columns import return_by
+    from mpp.cp.fixing import Level
+    from mpp.cp.solve import Result, Status
+
+    _, instance, decision_sets = small_mission(random.Random("sweep:19"), 400)
+    found = brute(instance, decision_sets)
+    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+                             hints=[found.plans["distance_nm"], found.plans["makespan_h"]])
+    (da, ma), (db, mb) = sorted(search.known())
+    assert da < db and mb < ma
+    tight, sweep = ma * (1 - epsilon.CAP_STEP), search.cap_under(ma)
+    assert mb < tight < sweep < ma
+    search.ideal = [0.95 * da, 0.8 * mb]
+    search.statements = [((None, tight), 0.97 * db)]
+    mm = search.solver.mission
+    duals = object()
+    relaxed = []
+
+    def bound_by_makespan(name, cap, seconds):
+        relaxed.append(cap)
+        return 0.96 * db
+
+    relaxations = SimpleNamespace(bound_by_makespan=bound_by_makespan, columns=SimpleNamespace(
+        duals={("distance_nm", return_by(mm, sweep)): duals,
+               ("distance_nm", return_by(mm, tight)): object()}))
+    built = []
+
+    class Ladder:
+        def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
+                     then=()):
+            built.append((given, best, bounds))
+
+        def climb(self, deadline):
+            result = Result(Status.INFEASIBLE, ("distance_nm",), None, None, None, None,
+                            None, 0.0)
+            yield Level(0.99 * db, 0.99 * db, result, 0, 0.0)
+
+    monkeypatch.setattr(epsilon, "Ladder", Ladder)
+    for _ in range(2):
+        search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+    assert relaxed == [sweep]
+    assert built == [(duals, db, {"makespan_h": search._cap_units(sweep)})]
+    assert search.statements[1:] == [((None, sweep), 0.96 * db), ((None, sweep), 0.99 * db)]
+    assert {tight, sweep} <= search.caps_laddered
+    assert min(c[0] for c in search.lower_bound_set().corners if c[1] <= tight) == 0.99 * db
+
+
 def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monkeypatch):
     """With a time limit, the first sub-solve may take `FIRST_SOLVE_SHARE` of it, and an
     extreme after a sweep cut that early only `EXTREME_SHARE`: the rest goes to the
