@@ -27,6 +27,7 @@ import json
 import random
 import sys
 import time
+from collections import Counter
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -62,18 +63,19 @@ def check_mission(k: int, seed: str, limit: int, fronts: bool,
     reference = brute(instance, decision_sets)
     brute_s = time.perf_counter() - began
     problems = check_optima(instance, reference)
+    cut: list[str] = []  # how each front cut short ended: sweep, certificate or open
     if fronts:
         for objectives in fronts_for(k):
             problems += check_front(instance, reference, objectives)
             for budget in budgets:
                 problems += check_front(instance, reference, objectives,
-                                        max_subsolves=budget)
+                                        max_subsolves=budget, seen=cut)
     if reference.suspicious:
         problems.append({"check": "brute", "why": "brute force disagrees with evaluate",
                          "details": reference.suspicious[:10]})
     return {"k": k, "mission": data, "decisions": len(decision_sets),
             "feasible": bool(reference.vectors), "brute_s": brute_s,
-            "seconds": time.perf_counter() - began, "problems": problems,
+            "seconds": time.perf_counter() - began, "problems": problems, "cut": cut,
             "brute_optima": reference.optima}
 
 
@@ -174,6 +176,7 @@ def main(argv: list[str] | None = None) -> int:
     out.mkdir(parents=True, exist_ok=True)
     began = time.monotonic()
     checked = feasible = bad = 0
+    ends: Counter[str] = Counter()
     for k in range(args.start, args.start + args.n):
         if args.minutes is not None and time.monotonic() - began > 60 * args.minutes:
             print(f"time is up after {checked} missions")
@@ -181,6 +184,7 @@ def main(argv: list[str] | None = None) -> int:
         res = check_mission(k, args.seed, args.limit, not args.no_fronts, budgets)
         checked += 1
         feasible += res["feasible"]
+        ends.update(res["cut"])
         tag = "ok"
         if res["problems"]:
             bad += 1
@@ -193,6 +197,9 @@ def main(argv: list[str] | None = None) -> int:
               f"brute={res['brute_s']:.1f}s total={res['seconds']:.1f}s {tag}", flush=True)
     print(f"missions {checked}, feasible {feasible}, mismatches {bad} "
           f"({time.monotonic() - began:.0f} s)")
+    if budgets:
+        print("fronts cut short: " + ", ".join(f"{n} {what}" for what, n in sorted(
+            ends.items())) + " (exact by the sweep or the certificate, or open)")
     return 1 if bad else 0
 
 

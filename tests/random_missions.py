@@ -349,12 +349,14 @@ def check_optima(instance: Instance, reference: Brute, objectives: Sequence[str]
 
 def check_front(instance: Instance, reference: Brute, objectives: Sequence[str], *,
                 time_limit: float | None = 300.0, workers: int | None = None,
-                max_subsolves: int | None = None) -> list[dict]:
+                max_subsolves: int | None = None, seen: list | None = None) -> list[dict]:
     """`mpp.exact_front` against the brute-force front (tests/mobb/test_exact_front.py's
     rule): every point `evaluate`'s, and, for a front that says it is exact, every brute
     point matched and no point beaten. Without ``max_subsolves`` the front must be
     exact; with it (a proof cut short, the certificate's path), a front that is not must
-    have a certified gap that bounds every brute point's distance to its points."""
+    have a certified gap that bounds every brute point's distance to its points. The
+    front's ``stats["exact_by"]`` is appended to ``seen``, if given ("open" if not
+    exact)."""
     from mpp.mobb import exact_front
 
     objectives = tuple(objectives)
@@ -370,6 +372,8 @@ def check_front(instance: Instance, reference: Brute, objectives: Sequence[str],
         return []
     points = [list(p) for p in front.points]
     base["solver"] = points
+    if seen is not None:
+        seen.append(front.stats.get("exact_by") or "open")
     if not brute_pts:
         return [{**base, "why": "solver found points, brute force found none"}] if points else []
     problems = []

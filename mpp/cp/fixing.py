@@ -56,9 +56,13 @@ FIXING_STEP = 0.0025
 """The first level of `levels` above the relaxation's bound (relative), and the least
 step between two of its levels."""
 
-LATER_STAGE_EFFORT = 1.0
-"""A level's later lexicographic stages (`Ladder`'s ``then``) may each take as long as
-its first did (`Solver.solve`'s ``stage_effort``)."""
+LATER_STAGE_EFFORT = 0.25
+"""A level's later lexicographic stages (`Ladder`'s ``then``) may each take this share
+of the time its first took (`Solver.solve`'s ``stage_effort``): the level's statement
+is its first stage's, and the later ones only pick the fastest of its plans, which
+CP-SAT finds long before it proves it (t18_s1 under a 6.388 h cap: 39.5 s to prove
+the 6.168 h plan after a 49.4 s first stage; in another run, capped at a quarter, the
+stage found the same plan in 7.7 s; docs/benchmarks.md)."""
 
 MIN_SETTLED = 2 / 3
 """A `Ladder` whose first level bars too few pairs is still climbed where it settles
@@ -234,7 +238,7 @@ class Ladder:
     there CP-SAT rarely proves a level (`docs/benchmarks.md`). With CP-unit ``bounds``
     (a makespan cap, for the duals of a generation under it) the levels are over the
     plans within them. Objectives ``then`` order a level's plans of the least f after
-    it (lexicographic stages, each as long as the first at most: `LATER_STAGE_EFFORT`),
+    it (lexicographic stages, each a share of the first's time: `LATER_STAGE_EFFORT`),
     so that a front's walk under makespan caps takes the fastest of them."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,

@@ -211,3 +211,24 @@ def test_polish_finds_the_true_optimum_within_the_resolution():
     assert evaluate(instance, polished.plan).feasible
     assert close(polished.value, reference.optima["cost"])
     assert polished.bound == dearer.bound
+
+
+CUT_SEEDS = ["pytest:3", "pytest:6", "pytest:21", "pytest:29", "pytest:37"]
+"""Feasible missions whose distance/makespan fronts, cut short, end both ways: closed by
+the certificate and left open (`test_fronts_cut_short_keep_their_promise`)."""
+
+
+def test_fronts_cut_short_keep_their_promise():
+    """Distance/makespan fronts cut after 1, 2 and 3 sub-solves, the certificate's path
+    (relaxations, fixing levels, makespan caps): where one says it is exact, it is the
+    brute force's front (every point matched, none beaten); otherwise every brute-force
+    point is within its certified gap of a returned point. Among them, some are closed
+    by the certificate and some are left open, so both promises are tested."""
+    ends = []
+    for seed in CUT_SEEDS:
+        data, instance, reference = _mission(seed)
+        for budget in (1, 2, 3):
+            problems = check_front(instance, reference, ("distance_nm", "makespan_h"),
+                                   time_limit=60, workers=1, max_subsolves=budget, seen=ends)
+            assert not problems, f"{seed} budget {budget}\n{data}\n{_show(problems)}"
+    assert "certificate" in ends and "open" in ends, ends
