@@ -213,13 +213,13 @@ def test_polish_finds_the_true_optimum_within_the_resolution():
     assert polished.bound == dearer.bound
 
 
-CUT_SEEDS = ["pytest:3", "pytest:6", "pytest:21", "pytest:29", "pytest:37"]
-"""Feasible missions whose distance/makespan fronts, cut short, end both ways: closed by
-the certificate and left open (`test_fronts_cut_short_keep_their_promise`)."""
+CUT_SEEDS = ["pytest:6", "pytest:23", "pytest:31"]
+"""Missions whose distance/makespan fronts (2, 4 and 3 brute-force points), cut after 1-5
+sub-solves, are left open, closed by the certificate or proven by the sweep."""
 
 
 def test_fronts_cut_short_keep_their_promise():
-    """Distance/makespan fronts cut after 1, 2 and 3 sub-solves, the certificate's path
+    """Distance/makespan fronts cut after 1 to 5 sub-solves, the certificate's path
     (relaxations, fixing levels, makespan caps): where one says it is exact, it is the
     brute force's front (every point matched, none beaten); otherwise every brute-force
     point is within its certified gap of a returned point. Among them, some are closed
@@ -227,7 +227,7 @@ def test_fronts_cut_short_keep_their_promise():
     ends = []
     for seed in CUT_SEEDS:
         data, instance, reference = _mission(seed)
-        for budget in (1, 2, 3):
+        for budget in range(1, 6):
             problems = check_front(instance, reference, ("distance_nm", "makespan_h"),
                                    time_limit=60, workers=1, max_subsolves=budget, seen=ends)
             assert not problems, f"{seed} budget {budget}\n{data}\n{_show(problems)}"
