@@ -452,12 +452,13 @@ class _Search:
                     and bound <= worst[0] * (1 + 1e-9)]
             if not caps:
                 return
-            cap = self._sweep_cap(min(caps))
-            if cap in self.caps_laddered:  # its ladder has climbed: its statements hold
-                self.caps_laddered.add(min(caps))
-                continue
-            self.caps_laddered.add(min(caps))
-            if cap != min(caps) and cap not in self.caps_relaxed:
+            tightest = min(caps)
+            cap = self._sweep_cap(tightest)
+            climbed = cap in self.caps_laddered
+            self.caps_laddered.add(tightest)
+            if climbed:
+                continue  # that ladder's statements are there already
+            if cap != tightest and cap not in self.caps_relaxed:
                 self._relax_under(relaxations, cap, deadline)
             statements = len(self.statements)
             if self.climb_under(relaxations, cap, deadline) and len(
@@ -468,9 +469,9 @@ class _Search:
         """The sweep's cap (`cap_under`) of the fastest point known above ``cap``, if it
         is no tighter, else ``cap``: a statement there covers every plan within ``cap``,
         and it is the one that closes the certificate (`close_by_levels`), which
-        otherwise climbs that cap's ladder again (t18_s1: the caps at `CAP_STEP` and
-        their levels left every corner that far from its point, and each ladder at
-        the sweep's step took 30-40 s more)."""
+        otherwise climbs a second ladder there (t18_s1's 400 s run: after the levels
+        under a cap at `CAP_STEP`, those under the sweep's cap of the same point, 0.07 %
+        looser, took 30 s more and left that step open)."""
         above = [p[1] for p in self.known() if p[1] > cap]
         looser = self.cap_under(min(above)) if above else cap
         return max(cap, looser)
