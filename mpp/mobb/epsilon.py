@@ -466,15 +466,15 @@ class _Search:
                 return  # too few pairs settled: the other caps' would be alike
 
     def _sweep_cap(self, cap: float) -> float:
-        """The sweep's cap (`cap_under`) of the fastest point known above ``cap``, if it
-        is no tighter, else ``cap``: a statement there covers every plan within ``cap``,
-        and it is the one that closes the certificate (`close_by_levels`), which
-        otherwise climbs a second ladder there (t18_s1's 400 s run: after the levels
-        under a cap at `CAP_STEP`, those under the sweep's cap of the same point, 0.07 %
-        looser, took 30 s more and left that step open)."""
-        above = [p[1] for p in self.known() if p[1] > cap]
-        looser = self.cap_under(min(above)) if above else cap
-        return max(cap, looser)
+        """The sweep's cap (`cap_under`) of the fastest point known at most `CAP_STEP`
+        above ``cap`` (the point a cap of `lift_by_makespan` lies under), if it is no
+        tighter, else ``cap``: a statement there covers every plan within ``cap``, and
+        it is the one that closes the certificate (`close_by_levels`), which otherwise
+        climbs a second ladder there (t18_s1's 400 s run: after the levels under a cap
+        at `CAP_STEP`, those under the sweep's cap of the same point, 0.07 % looser,
+        took 30 s more and left that step open)."""
+        near = [p[1] for p in self.known() if cap < p[1] <= cap / (1 - CAP_STEP) * (1 + 1e-9)]
+        return max(cap, self.cap_under(min(near))) if near else cap
 
     def climb_under(self, relaxations: Relaxations, cap: float, deadline: float | None,
                     duals: Duals | None = None) -> bool:

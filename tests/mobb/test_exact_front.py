@@ -412,10 +412,11 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
 def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
     """Two points, the shortest (dA, mA) and the fastest (dB, mB), and a statement at
     `CAP_STEP` under mA that holds the worst corner: `lift_capped_corner` relaxes and
-    climbs under the sweep's cap of mA instead (`cap_under`, looser, the one the closing
-    needs: its statement covers every plan within the tighter cap too), with that cap's
-    generation's duals, up to dB, and the tighter cap counts as climbed, so neither
-    ladder is climbed again. The relaxation and the ladder are recording stand-ins."""
+    climbs under the sweep's cap of mA instead (`cap_under`, looser, the one the
+    closing needs: its statement covers every plan within the tighter cap too), with
+    that cap's generation's duals, up to dB, and the tighter cap counts as climbed, so
+    neither ladder is climbed again. A cap with no point within `CAP_STEP` above it
+    stays. The relaxation and the ladder are recording stand-ins."""
     import random
     import time
     from types import SimpleNamespace
@@ -434,6 +435,8 @@ def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
     assert da < db and mb < ma
     tight, sweep = ma * (1 - epsilon.CAP_STEP), search.cap_under(ma)
     assert mb < tight < sweep < ma
+    assert search._sweep_cap(tight) == sweep
+    assert search._sweep_cap(0.9 * mb) == 0.9 * mb  # no point within CAP_STEP above it
     search.ideal = [0.95 * da, 0.8 * mb]
     search.statements = [((None, tight), 0.97 * db)]
     mm = search.solver.mission
