@@ -305,6 +305,25 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
         optimum, rel=1e-6)
 
 
+def _recording_ladder(built: list, bound: float) -> type:
+    """A stand-in for `epsilon.Ladder` that records the (duals, best, bounds) it is built
+    with in ``built`` and climbs one level, proven empty, that bounds f1 by ``bound``."""
+    from mpp.cp.fixing import Level
+    from mpp.cp.solve import Result, Status
+
+    class Ladder:
+        def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
+                     then=()):
+            built.append((given, best, bounds))
+
+        def climb(self, deadline):
+            result = Result(Status.INFEASIBLE, ("distance_nm",), None, None, None, None,
+                            None, 0.0)
+            yield Level(bound, bound, result, 0, 0.0)
+
+    return Ladder
+
+
 @pytest.mark.parametrize("at_ideal", [False, True])
 def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
         at_ideal, monkeypatch):
@@ -364,9 +383,6 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
 
     from random_missions import brute, small_mission
 
-    from mpp.cp.fixing import Level
-    from mpp.cp.solve import Result, Status
-
     _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
     found = brute(instance, decision_sets)
     search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
@@ -382,17 +398,7 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     relaxations = SimpleNamespace(columns=SimpleNamespace(duals={
         ("distance_nm", back_by): duals, ("distance_nm", None): object()}))
     built = []
-
-    class Ladder:
-        def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
-                     then=()):
-            built.append((given, best, bounds))
-
-        def climb(self, deadline):
-            result = Result(Status.INFEASIBLE, ("distance_nm",), None, None, None, None,
-                            None, 0.0)
-            yield Level(0.99 * d, 0.99 * d, result, 0, 0.0)
-
+    Ladder = _recording_ladder(built, 0.99 * d)
     monkeypatch.setattr(epsilon, "Ladder", Ladder)
     search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
     units = mm.to_units("makespan_h", m) + mm.resolution_units("makespan_h")
@@ -424,8 +430,6 @@ def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
     from random_missions import brute, small_mission
 
     from mpp.cp.columns import return_by
-    from mpp.cp.fixing import Level
-    from mpp.cp.solve import Result, Status
 
     _, instance, decision_sets = small_mission(random.Random("sweep:19"), 400)
     found = brute(instance, decision_sets)
@@ -451,17 +455,7 @@ def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
         duals={("distance_nm", return_by(mm, sweep)): duals,
                ("distance_nm", return_by(mm, tight)): object()}))
     built = []
-
-    class Ladder:
-        def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
-                     then=()):
-            built.append((given, best, bounds))
-
-        def climb(self, deadline):
-            result = Result(Status.INFEASIBLE, ("distance_nm",), None, None, None, None,
-                            None, 0.0)
-            yield Level(0.99 * db, 0.99 * db, result, 0, 0.0)
-
+    Ladder = _recording_ladder(built, 0.99 * db)
     monkeypatch.setattr(epsilon, "Ladder", Ladder)
     for _ in range(2):
         search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
