@@ -41,7 +41,7 @@ from mpp.cp.solve import Result, Solver, Status, gap_limit
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
-from mpp.front import Front, nondominated
+from mpp.front import Front, excess, nondominated
 from mpp.mobb.region import (
     CLOSED_GAP,
     INF,
@@ -436,8 +436,9 @@ class _Search:
         """Where the certified gap is set by a corner within a makespan cap's statement
         (its makespan at most the cap, its f1 at least the statement's bound: left by
         that statement, or by the ideal point where the caps' bounds are below it),
-        raise that statement's bound by the fixing levels under the least such cap
-        (`climb_under`), or under the sweep's cap of the point it lies under
+        raise that statement's bound by the fixing levels (`climb_under`) under the cap
+        that closes the corner's step of the front (`_closing_cap`), or, if none, under
+        the least such cap or the sweep's cap of the point it lies under
         (`_sweep_cap`), until ``deadline``; then the next such corner, while the corner
         moves and a ladder climbs (on t25_s3 each skipped ladder cost 7-37 s of pairs'
         bounds)."""
@@ -453,7 +454,7 @@ class _Search:
             if not caps:
                 return
             tightest = min(caps)
-            cap = self._sweep_cap(tightest)
+            cap = self._closing_cap(worst) or self._sweep_cap(tightest)
             climbed = cap in self.caps_laddered
             self.caps_laddered.add(tightest)
             if climbed:
@@ -464,6 +465,21 @@ class _Search:
             if self.climb_under(relaxations, cap, deadline) and len(
                     self.statements) == statements:
                 return  # too few pairs settled: the other caps' would be alike
+
+    def _closing_cap(self, corner: Sequence[float]) -> float | None:
+        """The cap whose statement closes the step of the front that ``corner`` lies in:
+        the sweep's cap (`cap_under`) of the next slower point after the one nearest the
+        corner (`worst_corner`'s measure), the statement a proven sweep makes there; None
+        if that point is the slowest or the cap is below the corner. On t18_s1 (400 s)
+        the cap under a dominated point beside the nearest one was climbed first (29 s),
+        then this one anyway, whose statement covers it (50 s)."""
+        front = self.known_front()
+        nearest = min(front, key=lambda p: excess(p, corner))
+        slower = [p[1] for p in front if p[1] > nearest[1]]
+        if not slower:
+            return None
+        cap = self.cap_under(min(slower))
+        return cap if cap >= corner[1] else None
 
     def _sweep_cap(self, cap: float) -> float:
         """The sweep's cap (`cap_under`) of the fastest point known at most `CAP_STEP`

@@ -466,6 +466,54 @@ def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
     assert min(c[0] for c in search.lower_bound_set().corners if c[1] <= tight) == 0.99 * db
 
 
+def test_a_capped_corner_climbs_under_the_cap_that_closes_its_step(monkeypatch):
+    """Points A (slowest), B and C (fastest), and D, dominated by C, just above a cap
+    whose statement holds the worst corner, which C is nearest: `lift_capped_corner`
+    relaxes and climbs under the sweep's cap of B (`_closing_cap`), the statement that
+    closes the step from C to B, not under the sweep's cap of D (`_sweep_cap`), which it
+    covers. A corner nearest the slowest point has no such cap. The points, the
+    relaxation and the ladder are stand-ins."""
+    import random
+    import time
+    from types import SimpleNamespace
+
+    from random_missions import small_mission
+
+    from mpp.cp.columns import return_by
+    from mpp.mobb.region import worst_corner
+
+    _, instance, _ = small_mission(random.Random("sweep:19"), 400)
+    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None)
+    a, b, c, d = (100.0, 10.0), (101.0, 6.6), (130.0, 6.0), (130.0, 6.5)
+    monkeypatch.setattr(search, "known", lambda: [a, b, c, d])
+    tight = d[1] * (1 - epsilon.CAP_STEP)
+    search.ideal = [99.0, 5.95]
+    search.statements = [((None, search.cap_under(a[1])), 100.5), ((None, tight), 120.0)]
+    worst = worst_corner(search.known(), search.lower_bound_set().corners)
+    assert worst == (120.0, 5.95)
+    closing = search.cap_under(b[1])
+    assert search._closing_cap(worst) == closing
+    assert search._sweep_cap(tight) == search.cap_under(d[1]) < closing
+    assert search._closing_cap((99.0, search.cap_under(a[1]))) is None  # nearest: A
+    mm = search.solver.mission
+    duals = object()
+    relaxed = []
+
+    def bound_by_makespan(name, cap, seconds):
+        relaxed.append(cap)
+        return 121.0
+
+    relaxations = SimpleNamespace(bound_by_makespan=bound_by_makespan, columns=SimpleNamespace(
+        duals={("distance_nm", return_by(mm, closing)): duals}))
+    built = []
+    monkeypatch.setattr(epsilon, "Ladder", _recording_ladder(built, 129.99))
+    search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+    assert relaxed == [closing]
+    assert built == [(duals, c[0], {"makespan_h": search._cap_units(closing)})]
+    assert search.statements[2:] == [((None, closing), 121.0), ((None, closing), 129.99)]
+    assert {tight, closing} <= search.caps_laddered
+
+
 def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monkeypatch):
     """With a time limit, the first sub-solve may take `FIRST_SOLVE_SHARE` of it, and an
     extreme after a sweep cut that early only `EXTREME_SHARE`: the rest goes to the
