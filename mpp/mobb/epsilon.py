@@ -41,7 +41,7 @@ from mpp.cp.solve import Result, Solver, Status, gap_limit
 from mpp.distributed import payload, rebuild
 from mpp.errors import MppError
 from mpp.evaluate import evaluate
-from mpp.front import Front, excess, nondominated
+from mpp.front import Front, nondominated
 from mpp.mobb.region import (
     CLOSED_GAP,
     INF,
@@ -467,15 +467,17 @@ class _Search:
                 return  # too few pairs settled: the other caps' would be alike
 
     def _closing_cap(self, corner: Sequence[float]) -> float | None:
-        """The cap whose statement closes the step of the front that ``corner`` lies in:
-        the sweep's cap (`cap_under`) of the next slower point after the one nearest the
-        corner (`worst_corner`'s measure), the statement a proven sweep makes there; None
-        if that point is the slowest or the cap is below the corner. On t18_s1 (400 s)
-        the cap under a dominated point beside the nearest one was climbed first (29 s),
-        then this one anyway, whose statement covers it (50 s)."""
-        front = self.known_front()
-        nearest = min(front, key=lambda p: excess(p, corner))
-        slower = [p[1] for p in front if p[1] > nearest[1]]
+        """The cap whose statement closes the step of the front that ``corner`` lies in
+        (from the slowest point no slower than the corner, or the fastest point if none
+        is, to the next slower point): the sweep's cap (`cap_under`) of that next point,
+        the statement a proven sweep makes there; None if there is no slower point or
+        the cap is below the corner. On t18_s1 (400 s) the cap under a dominated point
+        beside the corner was climbed first (29 s), then this one anyway, whose
+        statement covers it (50 s)."""
+        front = sorted(self.known_front(), key=lambda p: p[1])
+        faster = [p for p in front if p[1] <= corner[1]]
+        step = (faster or front)[-1 if faster else 0]
+        slower = [p[1] for p in front if p[1] > step[1]]
         if not slower:
             return None
         cap = self.cap_under(min(slower))

@@ -468,10 +468,10 @@ def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
 
 def test_a_capped_corner_climbs_under_the_cap_that_closes_its_step(monkeypatch):
     """Points A (slowest), B and C (fastest), and D, dominated by C, just above a cap
-    whose statement holds the worst corner, which C is nearest: `lift_capped_corner`
-    relaxes and climbs under the sweep's cap of B (`_closing_cap`), the statement that
-    closes the step from C to B, not under the sweep's cap of D (`_sweep_cap`), which it
-    covers. A corner nearest the slowest point has no such cap. The points, the
+    whose statement holds the worst corner, faster than C: `lift_capped_corner` relaxes
+    and climbs under the sweep's cap of B (`_closing_cap`), the statement that closes
+    the step from C to B, not under the sweep's cap of D (`_sweep_cap`), which it
+    covers. A corner beyond the slowest point has no such cap. The points, the
     relaxation and the ladder are stand-ins."""
     import random
     import time
@@ -494,7 +494,11 @@ def test_a_capped_corner_climbs_under_the_cap_that_closes_its_step(monkeypatch):
     closing = search.cap_under(b[1])
     assert search._closing_cap(worst) == closing
     assert search._sweep_cap(tight) == search.cap_under(d[1]) < closing
-    assert search._closing_cap((99.0, search.cap_under(a[1]))) is None  # nearest: A
+    # the step from B to A; none beyond the slowest point; the step of C's makespan,
+    # though B is nearer the corner
+    assert search._closing_cap((99.0, search.cap_under(a[1]))) == search.cap_under(a[1])
+    assert search._closing_cap((99.0, 10.5)) is None
+    assert search._closing_cap((99.5, c[1])) == closing
     mm = search.solver.mission
     duals = object()
     relaxed = []
