@@ -98,10 +98,13 @@ def configure(solver: cp_model.CpSolver, workers: int | None,
     """The parameters every mpp solve uses: LP-heavy linearisation (level 2 proves the
     flight-time-based objectives several times faster), light probing (level 1: at 25
     tasks the default level's probing held the first LP bound back by tens of seconds;
-    docs/benchmarks.md), the worker count and time limit."""
+    docs/benchmarks.md), no symmetry detection (OR-Tools 9.15's aborts the process in
+    presolve on some 2-UAV missions, "VarToConstraints(var).empty()"; the model breaks
+    its UAVs' symmetries itself, `mpp.cp.symmetry`), the worker count and time limit."""
     solver.parameters.num_workers = workers or default_workers()
     solver.parameters.linearization_level = 2
     solver.parameters.cp_model_probing_level = 1
+    solver.parameters.symmetry_level = 0
     if time_limit is not None:
         solver.parameters.max_time_in_seconds = max(0.01, time_limit)
 

@@ -191,6 +191,19 @@ def test_front_keeps_a_chain_of_near_tied_points(name):
     assert not problems, _show(problems)
 
 
+def test_a_mission_whose_solve_aborted_in_cp_sat_presolve():
+    """Crosscheck mission c19:52 (2 tasks, 2 UAVs): CP-SAT's symmetry detection aborted
+    the whole process in presolve on its flight-time solve (OR-Tools 9.15, "Check
+    failed: context_->VarToConstraints(var).empty()"), which `configure` now turns off;
+    every optimum equals the brute force's."""
+    data = json.loads((DATA / "presolve_abort_c19_52.json").read_text())
+    instance = instance_from_dict(data)
+    reference = brute(instance)
+    assert reference.vectors
+    problems = check_optima(instance, reference, workers=1)
+    assert not problems, _show(problems)
+
+
 def test_polish_finds_the_true_optimum_within_the_resolution():
     """`Solver.polish` turns a CP optimum into the truly best plan of its band: here the
     dearer of ORDER_TIE's two orders, proven optimal among the plans that fly its legs
