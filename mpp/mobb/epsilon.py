@@ -476,7 +476,7 @@ class _Search:
         statement covers it (50 s)."""
         front = sorted(self.known_front(), key=lambda p: p[1])
         faster = [p for p in front if p[1] <= corner[1]]
-        step = (faster or front)[-1 if faster else 0]
+        step = faster[-1] if faster else front[0]
         slower = [p[1] for p in front if p[1] > step[1]]
         if not slower:
             return None
