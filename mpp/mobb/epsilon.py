@@ -454,7 +454,9 @@ class _Search:
             if not caps:
                 return
             tightest = min(caps)
-            cap = self._closing_cap(worst) or self._sweep_cap(tightest)
+            cap = self._closing_cap(worst)
+            if cap is None:
+                cap = self._sweep_cap(tightest)
             climbed = cap in self.caps_laddered
             self.caps_laddered.add(tightest)
             if climbed:
