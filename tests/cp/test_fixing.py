@@ -315,6 +315,24 @@ def test_a_ladder_cut_short_goes_on_halfway_to_the_last_level_proven(monkeypatch
     assert ladder.over and list(ladder.climb()) == []
 
 
+def test_a_level_just_below_the_best_plan_is_skipped_for_it(monkeypatch):
+    """With the best plan 0.1 % above the fifth level of the geometric climb (L + 1.27 %),
+    the climb goes from the fourth level straight to the best plan: a level that close
+    below it proves little more than the fourth and costs about as much as the top."""
+    from mpp.cp.fixing import FIXING_STEP, LEVEL_RATIO, Ladder
+
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    name = "distance_nm"
+    geometric = [FIXING_STEP * LEVEL_RATIO ** k for k in range(5)]
+    top = geometric[-1] + 0.001
+    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+        Status.INFEASIBLE, (name,), None, None, None, None, None, 1.0))
+    ladder = Ladder(solver, relaxations.columns, duals, duals.bound * (1 + top))
+    climbed = [level.most / duals.bound - 1 for level in ladder.climb()]
+    assert climbed == pytest.approx([*geometric[:4], top])
+    assert ladder.over
+
+
 def test_optimize_keeps_the_relaxations_bound_when_no_level_is_reached(monkeypatch):
     """`_prove_by_fixing` whose levels yield nothing (the time ran out in the pairs'
     bounds) still reports the route relaxation's bound, which holds for every plan:
