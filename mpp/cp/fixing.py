@@ -59,6 +59,13 @@ skipped for the best plan's (t18_s1's ladders under makespan caps proved levels 
 and 0.02 % below their tops empty in 10.6 and 10.9 s, then the tops in 30.6 and 21.7 s;
 docs/benchmarks.md)."""
 
+TOP_MARGIN = 5e-5
+"""A front's ladders (`Ladder`'s ``close``) end this far (relative) below the best plan
+known: within the sweep's tie step (`mpp.mobb.epsilon.TIE_TOLERANCE`, 1e-4), so the plan
+attains the bound, and its proof is several times faster than the best plan's (t18_s1
+under a 6.38805 h cap: 14.9 s against 57.5 s for the plan at 3276.12 NM, its later
+makespan stage included; under 9.08585 h, 17.9 against 25.7 s; docs/benchmarks.md)."""
+
 LATER_STAGE_EFFORT = 0.25
 """A level's later lexicographic stages (`Ladder`'s ``then``) may each take this share
 of the time its first took (`Solver.solve`'s ``stage_effort``): the level's statement
@@ -243,18 +250,24 @@ class Ladder:
     (a makespan cap, for the duals of a generation under it) the levels are over the
     plans within them. Objectives ``then`` order a level's plans of the least f after
     it (lexicographic stages, each a share of the first's time: `LATER_STAGE_EFFORT`),
-    so that a front's walk under makespan caps takes the fastest of them."""
+    so that a front's walk under makespan caps takes the fastest of them. With
+    ``close`` > 0 the last level lies that far (relative) below ``best`` instead of at
+    it: proven empty, it bounds f within ``close`` of the best plan, which is all a
+    front's certificate needs, and it is proven several times faster than ``best``
+    itself, where CP-SAT must also prove the plans at ``best`` optimal (`TOP_MARGIN`)."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
                  min_barred: float = 0.0, bounds: Mapping[str, int] | None = None,
-                 then: Sequence[str] = ()) -> None:
+                 then: Sequence[str] = (), close: float = 0.0) -> None:
         self.solver, self.columns, self.duals, self.bounds = solver, columns, duals, bounds
         self.objectives = (duals.name, *then)
         self.best, self.hint, self.workers, self.min_barred = best, hint, workers, min_barred
         self.scale = abs(duals.bound) or max(best - duals.bound, 1e-9)
-        self.top = (best - duals.bound) / self.scale
-        """The step of the level at ``best``."""
+        self.last = best / (1 + close)
+        """The last level: ``best``, or ``close`` below it."""
+        self.top = (self.last - duals.bound) / self.scale
+        """The step of the last level."""
         self.through: dict[tuple[int, int], float] = {}
         self.bounded: set[int] = set()
         """The pairs' bounds (`through_bounds`), computed only for the UAVs whose task
@@ -267,8 +280,8 @@ class Ladder:
         the first bars too few pairs."""
 
     def level(self, step: float) -> float:
-        """The objective's value ``step`` (relative) above L, at most ``best``."""
-        return min(self.best, self.duals.bound + step * self.scale)
+        """The objective's value ``step`` (relative) above L, at most the last level."""
+        return min(self.last, self.duals.bound + step * self.scale)
 
     def climb(self, deadline: float | None = None) -> Iterator[Level]:
         """The levels solved until ``deadline`` (`time.monotonic`): one cut short by it
@@ -319,7 +332,7 @@ class Ladder:
             began = time.monotonic()
             if result.status == Status.INFEASIBLE:
                 self.proven = self.step
-                self.over = most >= self.best
+                self.over = most >= self.last
             elif result.plan is None:
                 self.cut = self.step
             else:

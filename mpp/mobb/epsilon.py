@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Duals, Relaxations, return_by
 from mpp.cp.covers import route_plan
-from mpp.cp.fixing import Ladder, Level
+from mpp.cp.fixing import TOP_MARGIN, Ladder, Level
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
 from mpp.cp.solve import Result, Solver, Status, gap_limit
@@ -395,8 +395,9 @@ class _Search:
 
     def ladder(self, relaxations: Relaxations) -> Ladder | None:
         """The fixing levels (`mpp.cp.fixing.Ladder`) of the route relaxation's duals over
-        every plan, up to the best point known (a level's plans of the least f1 ordered
-        by f2 after it), or None if there are no duals, points or sub-solves left."""
+        every plan, up to `TOP_MARGIN` below the best point known (a level's plans of the
+        least f1 ordered by f2 after it), or None if there are no duals, points or
+        sub-solves left."""
         first = self.objectives[0]
         duals = relaxations.columns.duals.get((first, None))
         known = [point[0] for point in self.known()]
@@ -404,7 +405,8 @@ class _Search:
             return None
         hint, _ = self._hint(first, {})
         return Ladder(self.solver, relaxations.columns, duals, min(known), hint,
-                      self.workers, FIXING_MIN_BARRED, then=self.objectives[1:2])
+                      self.workers, FIXING_MIN_BARRED, then=self.objectives[1:2],
+                      close=TOP_MARGIN)
 
     def lift_by_fixing(self, ladder: Ladder, deadline: float | None) -> None:
         """Raise the ideal f1 by CP-SAT over the plans of f1 at most rising levels, with
@@ -501,9 +503,9 @@ class _Search:
         """Climb the fixing levels of ``duals`` (by default the route relaxation's
         generation's under makespan ``cap``; a looser cap's hold too, as every plan within
         ``cap`` is within it) over the plans within ``cap`` (a bound of every level), up
-        to the best point known there, until ``deadline``; each level's bound is a
-        statement of the cap. False if there are no such duals, or no plan is known
-        within the cap (the levels would have no top, and no end)."""
+        to `TOP_MARGIN` below the best point known there, until ``deadline``; each
+        level's bound is a statement of the cap. False if there are no such duals, or
+        no plan is known within the cap (the levels would have no top, and no end)."""
         first = self.objectives[0]
         self.caps_laddered.add(cap)
         best = self._best_under(cap)
@@ -520,7 +522,7 @@ class _Search:
         self._log_gap(f"the levels {whose}under makespan_h <= {cap:.6g} get the time left")
         ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
                         self.workers, FIXING_MIN_BARRED, {"makespan_h": units},
-                        then=("makespan_h",))
+                        then=("makespan_h",), close=TOP_MARGIN)
         for level in ladder.climb(deadline):
             self._take(level, f"with makespan_h <= {cap:.6g}")
             self.statements.append(((None, cap), level.bound))

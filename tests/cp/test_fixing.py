@@ -333,6 +333,32 @@ def test_a_level_just_below_the_best_plan_is_skipped_for_it(monkeypatch):
     assert ladder.over
 
 
+def test_a_front_ladder_ends_its_margin_below_the_best_plan(monkeypatch):
+    """With ``close``, the last level lies that far below the best plan, unhinted (no
+    plan is expected there): proven empty, it ends the ladder with the bound
+    best / (1 + close), which a front's certificate counts as the best plan's (within
+    the sweep's tie step)."""
+    from mpp.cp.fixing import TOP_MARGIN, Ladder
+    from mpp.mobb.epsilon import _attained
+
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    name = "distance_nm"
+    best = duals.bound * 1.004
+    hints = []
+
+    def solve(*args, hint=None, **kwargs):
+        hints.append(hint)
+        return Result(Status.INFEASIBLE, (name,), None, None, None, None, None, 1.0)
+
+    monkeypatch.setattr(solver, "solve", solve)
+    ladder = Ladder(solver, relaxations.columns, duals, best, hint=found.plans[name],
+                    close=TOP_MARGIN)
+    climbed = list(ladder.climb())
+    assert ladder.over and climbed[-1].most == pytest.approx(best / (1 + TOP_MARGIN))
+    assert climbed[-1].bound == climbed[-1].most < best and hints[-1] is None
+    assert _attained([(best, 1.0)], climbed[-1].bound)
+
+
 def test_optimize_keeps_the_relaxations_bound_when_no_level_is_reached(monkeypatch):
     """`_prove_by_fixing` whose levels yield nothing (the time ran out in the pairs'
     bounds) still reports the route relaxation's bound, which holds for every plan:
