@@ -30,8 +30,10 @@ METHODS = ("auto", "exact", "hybrid", "ga")
 EXACT_MAX_TASKS = 12
 """``auto`` tries to prove the front up to this many tasks (docs/benchmarks.md: 12-task
 fronts prove in about 20 s, 18-task ones not in 300 s)."""
-EXACT_SHARE = {"auto": 0.5, "exact": 0.8}
-"""Share of the budget the exact attempt may use before the heuristic takes over."""
+EXACT_SHARE = {"auto": 0.5, "exact": 0.9}
+"""Share of the budget the exact attempt may use before the heuristic takes over (with
+``exact``, t18_s1's certificate closes after 101 s of a 120 s budget: docs/benchmarks.md,
+"No level just below the top")."""
 WARM_STEPS_PER_TASK = 20
 """Steps of the large-neighbourhood search, per task, that warm-start an exact attempt:
 its plans hint every sub-solve (under most bounds one of them is a feasible start)."""

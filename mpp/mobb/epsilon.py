@@ -706,11 +706,13 @@ the sweep's step (`_Search.cap_under`)."""
 PLAN_SECONDS = 10.0
 """The most time `_Search.fly_routes` spends on one plan from the route relaxation."""
 
-FIRST_SOLVE_SHARE = 0.2
+FIRST_SOLVE_SHARE = 0.05
 """Share of a bounded run's time for its first sub-solve (f1 alone, unbounded), at most:
 where CP-SAT cannot prove f1's optimum in it, the certificate's relaxation and fixing
 levels (`_Search.relax`) prove more with the time than CP-SAT does (`docs/benchmarks.md`,
-"The first solve's share")."""
+"The first solve's share"; with a fifth, t18_s1's first solve took 19 s of a 120 s front
+for one point that the routes' flight finds anyway, and with a twentieth and the
+ladders' margin the front is proven in 101 s: "No level just below the top")."""
 
 EXTREME_SHARE = 0.1
 """Share of a bounded run's time kept for each extreme solve after an unfinished sweep."""
