@@ -54,10 +54,10 @@ its levels) of the UAVs whose task sets a level does not list."""
 
 FIXING_STEP = 0.0025
 """The first level of `levels` above the relaxation's bound (relative), and the least
-step between two of its levels: a level that would lie closer below the best plan's is
-skipped for the best plan's (t18_s1's ladders under makespan caps proved levels 0.13 %
-and 0.02 % below their tops empty in 10.6 and 10.9 s, then the tops in 30.6 and 21.7 s;
-docs/benchmarks.md)."""
+step between two of its levels: a level that would lie closer below the last one (the
+best plan's, or ``close`` below it) is skipped for the last one (t18_s1's ladders under
+makespan caps proved levels 0.13 % and 0.02 % below their tops empty in 10.6 and 10.9 s,
+then the tops in 30.6 and 21.7 s; docs/benchmarks.md)."""
 
 TOP_MARGIN = 5e-5
 """A front's ladders (`Ladder`'s ``close``) end this far (relative) below the best plan
@@ -241,7 +241,7 @@ class Ladder:
     higher ones take ever longer (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s).
     So the first level lies `FIXING_STEP` (relative) above the duals' bound L, and each
     level proven empty is followed by one `LEVEL_RATIO` times as far above L (or by
-    ``best``, if that one would lie within `FIXING_STEP` below it); after a level cut
+    the last level, if that one would lie within `FIXING_STEP` below it); after a level cut
     short, the next halves the way towards the last proven one, down to steps
     of `FIXING_STEP`. `climb` solves them until a deadline, and a later call goes on
     where the last stopped. Nothing is solved if the first level bars fewer than
