@@ -403,8 +403,8 @@ class _Search:
         known = [point[0] for point in self.known()]
         if duals is None or not known or self.budget_spent():
             return None
-        hint, _ = self._hint(first, {})
-        return Ladder(self.solver, relaxations.columns, duals, min(known), hint,
+        # no hint: the last level lies `TOP_MARGIN` below the best plan, so no level has it
+        return Ladder(self.solver, relaxations.columns, duals, min(known), None,
                       self.workers, FIXING_MIN_BARRED, then=self.objectives[1:2],
                       close=TOP_MARGIN)
 
@@ -517,10 +517,9 @@ class _Search:
         if duals is None:
             return False
         units = self._cap_units(cap)
-        hint, _ = self._hint(first, {"makespan_h": units})
         whose = "" if own else "of a looser cap's generation "
         self._log_gap(f"the levels {whose}under makespan_h <= {cap:.6g} get the time left")
-        ladder = Ladder(self.solver, relaxations.columns, duals, best, hint,
+        ladder = Ladder(self.solver, relaxations.columns, duals, best, None,
                         self.workers, FIXING_MIN_BARRED, {"makespan_h": units},
                         then=("makespan_h",), close=TOP_MARGIN)
         for level in ladder.climb(deadline):
