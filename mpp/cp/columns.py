@@ -289,8 +289,9 @@ class ColumnGeneration:
         self._rules: dict[int, RouteRules] = {}
         self._pricing: dict[int, _Pricing] = {}
         self._labelling: dict[int, Labelling | None] = {}
-        self._labelled: set[int] = set()
-        """The UAVs priced by their labelling first (`_price`)."""
+        self._gave_up: dict[int, float] = {}
+        """UAV -> the return cap (CP units, infinite for none) under which its labelling
+        last gave up (`_labels`)."""
         self.duals: dict[tuple[str, int | None], Duals] = {}
         """The best iteration of the generations of each objective and return cap."""
 
@@ -354,6 +355,7 @@ class ColumnGeneration:
                     back_by is None or route.back <= back_by):
                 add(route)
         best = floor
+        calm = back_by is not None  # from the routes of the generation over every plan
         for _ in range(MAX_ITERATIONS):
             if lp.Solve() != pywraplp.Solver.OPTIMAL:
                 break
@@ -364,7 +366,7 @@ class ColumnGeneration:
                               if u in members) for u in self.flyers}
             bound, found, least = self._price(name, duals, {u: row.dual_value() - charge[u]
                                                             for u, row in once.items()},
-                                              deadline, back_by, charge)
+                                              deadline, back_by, charge, calm)
             bound += sum(d * most for d, (_, most) in zip(capacity, limits, strict=True))
             derated = bound * (1 - BOUND_DERATE)
             known = self.duals.get((name, back_by))
@@ -372,6 +374,7 @@ class ColumnGeneration:
                 self.duals[name, back_by] = Duals(name, back_by, tuple(duals), charge, least,
                                                   derated)
             best = max(best, derated)
+            calm = calm or bound > 0
             self.routes += found
             changed = [add(route) for route in found]  # all added, not just the first
             if not any(changed) or bound >= master - 1e-7 * abs(master):
@@ -434,27 +437,33 @@ class ColumnGeneration:
         return [1.0 + 2.0 * value for value in dearest]
 
     def _price(self, name: str, duals: list[float], once: dict[int, float],
-               deadline: float, back_by: int | None, charge: Mapping[int, float]
-               ) -> tuple[float, list[Route], dict[int, float]]:
+               deadline: float, back_by: int | None, charge: Mapping[int, float],
+               calm: bool) -> tuple[float, list[Route], dict[int, float]]:
         """The Lagrangian bound of ``duals`` (the tasks'), less the GCS rows' term, the
         routes of negative reduced cost and each UAV's bound on its least reduced cost
         (``once``: the dual of each UAV's one route
         less ``charge``, what the GCS rows charge a route of it; every route back by
-        ``back_by``). A UAV is priced by CP-SAT, quick solves first and full ones if
-        these found no column, until a quick solve of its runs out of effort; from then
-        on by its labelling, which is exact over a wider set of routes and does not tire
-        as CP-SAT's search does. CP-SAT prices it again where its labelling gives up,
-        and where it leaves it unsettled (a negative least, but no route that keeps
-        every rule) if no column came from any labelling."""
+        ``back_by``). A UAV is priced by its labelling, which is exact over a wider set of
+        routes and does not tire as CP-SAT's search does, where `_labels` says so, and
+        otherwise by CP-SAT, quick solves first and full ones if these found no column;
+        by CP-SAT too where its labelling leaves it unsettled (a negative least, but no
+        route that keeps every rule) if no column came from any labelling. Duals
+        that are not ``calm`` are priced by CP-SAT alone: those of a generation over
+        every plan until the first positive Lagrangian bound, mostly the master's
+        penalties, under which labellings run for seconds and outgrow `MAX_LABELS` (five
+        of t25_s1's ten UAVs gave up in the first iteration, 17 s in all, and one took
+        20 s in the second; docs/benchmarks.md). A generation under a return cap starts
+        from the routes of the one over every plan, and its duals are calm."""
         required = self.relaxation.mission.instance.tasks
         base = sum(d * task.uavs_required for d, task in zip(duals, required, strict=True))
         least: dict[int, float] = {}  # a bound for every UAV, or no bound at all
         found: list[Route] = []
         unsettled = []
-        for u in [u for u in self.flyers if u in self._labelled]:
+        back = math.inf if back_by is None else back_by
+        for u in [u for u in self.flyers if calm and self._labels(u, back)]:
             priced = self._label(u, name, duals, once[u], deadline, back_by)
             if priced is None:
-                self._labelled.discard(u)
+                self._gave_up[u] = back
                 continue
             least[u], routes = priced
             found += routes
@@ -479,13 +488,20 @@ class ColumnGeneration:
                     least[u] = max(least.get(u, -math.inf), answer.bound)
                     if answer.optimal:
                         proven.add(u)
-                    if answer.exhausted and effort == QUICK_EFFORT and (
-                            self._labelling_of(u) is not None):
-                        self._labelled.add(u)
+                    if answer.exhausted and effort == QUICK_EFFORT:
+                        self._gave_up.pop(u, None)
                     found += answer.routes
                 if found:
                     break
         return base + sum(min(0.0, b + charge[u]) for u, b in least.items()), found, least
+
+    def _labels(self, u: int, back: float) -> bool:
+        """Whether UAV u is priced by its labelling under return cap ``back`` (CP units,
+        infinite for none): it has one, which has not given up under that cap or a looser
+        one since a quick CP-SAT solve of u last ran out of effort."""
+        if u in self._gave_up:
+            return back < self._gave_up[u]
+        return self._labelling_of(u) is not None
 
     def _labelling_of(self, u: int) -> Labelling | None:
         """UAV u's labelling, None if it has too many tasks for one."""

@@ -4,7 +4,10 @@ flies every task, and valid however early it stops."""
 
 from __future__ import annotations
 
+import itertools
+import math
 import random
+from pathlib import Path
 
 import pytest
 from bruteforce import INSTANCES, brute_force, brute_force_named, load, split_clusters
@@ -12,6 +15,7 @@ from random_missions import brute, small_mission
 from test_relaxation import _two_clusters
 
 import mpp.cp.columns as columns
+import mpp.cp.labelling as labelling
 import mpp.cp.relaxation as relaxation
 from mpp.cp.columns import ColumnGeneration, Relaxations, plan_routes, relaxation_bounds
 from mpp.cp.floors import SUMMED
@@ -19,10 +23,11 @@ from mpp.cp.model import MissionModel
 from mpp.cp.relaxation import RoutingLP, routing_bounds
 from mpp.cp.solve import optimize
 from mpp.evaluate import evaluate
-from mpp.io import instance_from_dict
+from mpp.io import instance_from_dict, load_instance
 from mpp.model import OBJECTIVES
 
 SEEDS = [f"columns:{k}" for k in range(12)]
+LADDER = Path(__file__).resolve().parents[2] / "instances" / "ladder"
 
 
 def _below(bound: float, value: float) -> bool:
@@ -134,3 +139,58 @@ def test_a_makespan_cap_lifts_the_bound_past_the_faster_plans():
     bound = Relaxations(MissionModel(instance)).bound_by_makespan("distance_nm", fastest[m])
     assert shortest[d] + 50 < bound
     assert _below(bound, fastest[d])
+
+
+@pytest.mark.parametrize("seed", SEEDS[:4])
+def test_labellings_that_give_up_leave_bounds_under_every_plan(seed, monkeypatch):
+    """Every labelling outgrows its labels at once: CP-SAT prices each UAV instead, over
+    every plan and under each makespan cap, and no bound is above a plan it covers."""
+    monkeypatch.setattr(labelling, "MAX_LABELS", 0)
+    _, instance, decision_sets = small_mission(random.Random(seed), 800)
+    found = brute(instance, decision_sets)
+    relaxations = Relaxations(MissionModel(instance))
+    d, m = OBJECTIVES.index("distance_nm"), OBJECTIVES.index("makespan_h")
+    over_all = relaxations.bounds(["distance_nm"])["distance_nm"]
+    for cap in sorted({vector[m] for vector in found.vectors}):
+        bound = relaxations.bound_by_makespan("distance_nm", cap)
+        least = min(vector[d] for vector in found.vectors if vector[m] <= cap)
+        assert _below(over_all, least) and _below(bound, least), (cap, bound, least)
+
+
+def test_uncalm_duals_are_priced_by_cp_sat_and_calm_ones_by_the_labellings(monkeypatch):
+    """Over every plan the duals are calm from the iteration after the first positive
+    Lagrangian bound on, and under a makespan cap from the start; only calm duals reach
+    a labelling, and a labelling that gave up under a cap is tried again only under a
+    tighter one."""
+    instance = load_instance(LADDER / "t6_s1.json")
+    calls: list[tuple[int | None, bool, float, int]] = []
+    labelled: list[int] = []
+    price, label = ColumnGeneration._price, labelling.Labelling.price
+
+    def spy_price(self, name, duals, once, deadline, back_by, charge, calm):
+        before = len(labelled)
+        answer = price(self, name, duals, once, deadline, back_by, charge, calm)
+        calls.append((back_by, calm, answer[0], len(labelled) - before))
+        return answer
+
+    def spy_label(self, *args, **kwargs):
+        labelled.append(self.rules.u)
+        return label(self, *args, **kwargs)
+
+    monkeypatch.setattr(ColumnGeneration, "_price", spy_price)
+    monkeypatch.setattr(labelling.Labelling, "price", spy_label)
+    relaxations = Relaxations(MissionModel(instance))
+    relaxations.bounds(["distance_nm"])
+    over_all = [c for c in calls if c[0] is None]
+    assert not over_all[0][1]  # the first duals are mostly the master's penalties
+    for before, after in itertools.pairwise(over_all):
+        assert after[1] == (before[1] or before[2] > 0)
+    assert all(count == 0 for _, calm, _, count in over_all if not calm)
+    assert any(count > 0 for *_, count in over_all)
+    calls.clear()
+    relaxations.bound_by_makespan("distance_nm", 100.0)
+    assert calls and all(calm for _, calm, _, _ in calls)
+    generation, u = relaxations.columns, relaxations.columns.flyers[0]
+    generation._gave_up[u] = 1000  # as if its labelling gave up when back by 1000 units
+    assert generation._labels(u, 999)
+    assert not generation._labels(u, 1000) and not generation._labels(u, math.inf)
