@@ -471,11 +471,15 @@ RELAXATION_SHARE = 0.4
 def _prove_by_fixing(solver: Solver, result: Result, hint: Plan, seconds: float,
                      workers: int | None) -> Result:
     """``result`` (of one summed objective, not proven) proven optimal or improved,
-    within ``seconds``, by CP-SAT over the plans at most rising levels above the route
-    relaxation's bound, fixed and cut by its duals (`mpp.cp.fixing.levels`), up to its
-    plan's value (or the ``hint``'s, if it has none and the hint is feasible); its
-    bound is the best that CP-SAT, the relaxations or a level proves."""
+    within ``seconds``, by the plan that flies the route relaxation's best integer
+    choice of routes (`mpp.cp.covers.route_plan`, at most `PLAN_SECONDS`; at 25 tasks
+    t25_s3's is 5281.8 NM, where CP-SAT alone gave 5920.2 in 120 s), then by CP-SAT over the
+    plans at most rising levels above the relaxation's bound, fixed and cut by its duals
+    (`mpp.cp.fixing.levels`), up to the best plan's value (``result``'s, the routes', or
+    the ``hint``'s if neither has one and the hint is feasible); its bound is the best
+    that CP-SAT, the relaxations or a level proves."""
     from mpp.cp.columns import Relaxations
+    from mpp.cp.covers import PLAN_SECONDS, route_plan
     from mpp.cp.fixing import levels
 
     began = time.perf_counter()
@@ -489,6 +493,12 @@ def _prove_by_fixing(solver: Solver, result: Result, hint: Plan, seconds: float,
     relaxed = relaxations.bounds((name,), RELAXATION_SHARE * seconds).get(name, -math.inf)
     # the relaxations' bound holds for every plan, whether or not a level is reached
     best, bound = result, max(relaxed, -math.inf if result.bound is None else result.bound)
+    flown = route_plan(solver, relaxations.columns, (name,), {},
+                       min(deadline, time.monotonic() + PLAN_SECONDS), workers)
+    if flown is not None and flown.value < verdict.objectives[name]:
+        # optimal only among the plans that fly its routes' tasks: not proven here
+        best = replace(flown, status=Status.FEASIBLE, bound=None, proven_stages=0)
+        plan, verdict = flown.plan, flown.evaluation
     duals = relaxations.columns.duals.get((name, None))
     for level in () if duals is None else levels(
             solver, relaxations.columns, duals, verdict.objectives[name], plan, deadline,

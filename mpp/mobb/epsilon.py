@@ -33,7 +33,7 @@ from concurrent.futures import Executor
 from dataclasses import dataclass, field, replace
 
 from mpp.cp.columns import Duals, Relaxations, return_by
-from mpp.cp.covers import route_plan
+from mpp.cp.covers import PLAN_SECONDS, route_plan
 from mpp.cp.fixing import TOP_MARGIN, Ladder, Level
 from mpp.cp.floors import SUMMED, floors
 from mpp.cp.precheck import precheck
@@ -701,9 +701,6 @@ flew plans 0.14 % faster each, and bounded the plans of its fastest point's cap 
 but nothing gained by the smaller step anytime). It leaves corners this far
 from their points: the certificate closes through `_Search.close_by_levels`, whose caps lie at
 the sweep's step (`_Search.cap_under`)."""
-
-PLAN_SECONDS = 10.0
-"""The most time `_Search.fly_routes` spends on one plan from the route relaxation."""
 
 FIRST_SOLVE_SHARE = 0.05
 """Share of a bounded run's time for its first sub-solve (f1 alone, unbounded), at most:
