@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 
 from ortools.sat.python import cp_model
 
 from mpp.cp.columns import ColumnGeneration
-from mpp.cp.solve import Result, Solver, configure
+from mpp.cp.model import MissionModel
+from mpp.cp.solve import Result, Solver, Status, configure
 from mpp.cp.symmetry import relabelling
 
 MAX_CHOICES = 30
@@ -32,6 +34,21 @@ Pair = tuple[int, int]
 """(task, UAV)."""
 
 
+@dataclass(frozen=True)
+class Flies:
+    """The plans in which each UAV of ``tasks`` flies exactly its tasks (none, for an
+    empty set); the other UAVs are free. Fixed in the model, not assumed, so that the
+    presolve drops every other pair (t25_s1's choice of routes is proven optimal in
+    6-8 s, against 18-20 s under assumptions)."""
+
+    tasks: Mapping[int, frozenset[int]]
+
+    def apply(self, mission: MissionModel, model: cp_model.CpModel) -> None:
+        for (t, u), flown in mission.x.items():
+            if u in self.tasks:
+                model.add(flown == int(t in self.tasks[u]))
+
+
 def route_plan(solver: Solver, columns: ColumnGeneration, objectives: Sequence[str],
                bounds: Mapping[str, int], deadline: float, workers: int | None = None
                ) -> Result | None:
@@ -41,6 +58,7 @@ def route_plan(solver: Solver, columns: ColumnGeneration, objectives: Sequence[s
     by ``deadline``."""
     mm = solver.mission
     makespan = bounds["makespan_h"] * mm.unit["makespan_h"] if "makespan_h" in bounds else None
+    uavs = sorted({u for _, u in mm.x})
     cuts: list[dict[Pair, bool]] = []
     for _ in range(MAX_CHOICES):
         left = deadline - time.monotonic()
@@ -49,29 +67,32 @@ def route_plan(solver: Solver, columns: ColumnGeneration, objectives: Sequence[s
         cover = columns.cover(objectives[0], makespan, cuts, left)
         if cover is None:
             return None
-        if mm.symmetry_breaking:  # the model's order among interchangeable UAVs
-            moves = relabelling(mm.instance, {u: min(tasks) for u, tasks in cover.items()})
-            cover = {moves.get(u, u): tasks for u, tasks in cover.items()}
-        flown = {(t, u) for u, tasks in cover.items() for t in tasks}
-        fixed = {pair: (lit if pair in flown else ~lit) for pair, lit in mm.x.items()}
-        result = solver.solve(objectives, bounds, workers=workers,
-                              time_limit=max(0.01, deadline - time.monotonic()),
-                              assumptions=list(fixed.values()))
+        moves = relabelling(mm.instance, {u: min(tasks) for u, tasks in cover.items()}
+                            ) if mm.symmetry_breaking else {}  # the model's order
+        back = {new: old for old, new in moves.items()}
+        choice = {moves.get(u, u): tasks for u, tasks in cover.items()}
+        choice = {u: choice.get(u, frozenset()) for u in uavs}
+        result = solver.solve(objectives, bounds, workers=workers, restriction=Flies(choice),
+                              time_limit=max(0.01, deadline - time.monotonic()))
         if result.plan is not None:
             return result
-        core = _core(solver, bounds, fixed, deadline) or flown  # no core: this choice
-        cuts.append({pair: pair in flown for pair in core})
+        if result.status != Status.INFEASIBLE:  # out of time
+            return None
+        core = _core(solver, bounds, choice, deadline) or [  # none: the choice's flights
+            (t, u) for u, tasks in choice.items() for t in tasks]
+        cuts.append({(t, back.get(u, u)): t in choice[u] for t, u in core})
     return None
 
 
-def _core(solver: Solver, bounds: Mapping[str, int], fixed: Mapping[Pair, cp_model.IntVar],
+def _core(solver: Solver, bounds: Mapping[str, int], choice: Mapping[int, frozenset[int]],
           deadline: float) -> list[Pair]:
-    """The fixed pairs of an infeasible core of the mission under ``bounds`` ([] when
-    none is proven within `CORE_SECONDS`)."""
+    """The pairs of ``choice`` (flown or not) in an infeasible core of the mission
+    under ``bounds`` ([] when none is proven within `CORE_SECONDS`)."""
     mm = solver.mission
     check = mm.model.clone()
     for name, limit in bounds.items():
         check.add(mm.objective[name] <= limit)
+    fixed = {pair: (lit if pair[0] in choice[pair[1]] else ~lit) for pair, lit in mm.x.items()}
     check.add_assumptions(list(fixed.values()))
     cp = cp_model.CpSolver()
     configure(cp, 1, min(CORE_SECONDS, max(0.01, deadline - time.monotonic())))

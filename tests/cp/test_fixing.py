@@ -383,18 +383,20 @@ def test_optimize_flies_the_relaxations_routes_before_the_levels(monkeypatch):
     """`_prove_by_fixing` from a poor hint (the brute force's fastest plan, for distance)
     and no level: the plan that flies the route relaxation's best choice is kept, no
     longer than the hint, and reported feasible, not optimal (it is optimal only among
-    the plans that fly its routes' tasks)."""
+    the plans that fly its routes' tasks). The mission's fastest plan is 51 % longer
+    than its shortest."""
     import mpp.cp.fixing
     from mpp.cp.solve import _prove_by_fixing
 
-    instance, _, found = _feasible_mission(SEEDS[1])
+    instance, _, found = _feasible_mission(SEEDS[6])
     solver = Solver(instance)
     hint = found.plans["makespan_h"]
     name = "distance_nm"
+    hinted = evaluate(instance, hint).objectives[name]
+    assert hinted > 1.1 * found.optima[name]
     monkeypatch.setattr(mpp.cp.fixing, "levels", lambda *args, **kwargs: iter(()))
     unknown = Result(Status.UNKNOWN, (name,), None, None, None, None, None, 0.0)
     result = _prove_by_fixing(solver, unknown, hint, 60.0, None)
-    hinted = evaluate(instance, hint).objectives[name]
     assert result.plan is not None and evaluate(instance, result.plan).feasible
-    assert found.optima[name] * (1 - 1e-9) <= result.value <= hinted
+    assert found.optima[name] * (1 - 1e-9) <= result.value < hinted
     assert result.status == Status.FEASIBLE and result.bound <= result.value
