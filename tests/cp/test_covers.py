@@ -14,8 +14,9 @@ from random_missions import brute, small_mission
 import mpp.cp.covers as covers
 from mpp.cp.columns import Relaxations
 from mpp.cp.covers import route_plan
-from mpp.cp.solve import Solver
+from mpp.cp.solve import Result, Solver, Status
 from mpp.evaluate import evaluate
+from mpp.io import instance_from_dict
 from mpp.model import OBJECTIVES
 
 OBJECTIVES_2 = ("distance_nm", "makespan_h")
@@ -97,3 +98,48 @@ def test_a_choice_without_a_core_is_cut_alone(monkeypatch):
     tried = [c for c in choices if c is not None]
     assert len(tried) >= 2
     assert len(set(tried)) == len(tried)
+
+
+def _triplets():
+    """Three interchangeable URAVs (same type, base and fuel) and three tasks in one
+    window, so each flies one."""
+    where = [(-3.0, 40.3), (-2.8, 40.2), (-3.2, 40.1)]
+    return instance_from_dict({
+        "format": "mpp-instance/1", "name": "triplets",
+        "uavs": [{"id": f"u{k}", "type": "URAV", "base": [-3.0, 40.0], "fuel_kg": 500}
+                 for k in range(3)],
+        "gcss": [{"id": "g", "position": [-3.0, 40.0], "max_uavs": 3, "types": ["URAV"],
+                  "coverage_nm": 300}],
+        "nfzs": [],
+        "tasks": [{"id": f"t{k}", "kind": "TP", "window": [1.0, 1.5],
+                   "geometry": {"type": "Point", "coordinates": [lon, lat]}}
+                  for k, (lon, lat) in enumerate(where)],
+        "dependencies": []})
+
+
+def test_a_cut_holds_for_the_choice_it_came_from_where_the_uavs_are_relabelled(monkeypatch):
+    """Interchangeable UAVs are relabelled to the model's order before a choice is
+    flown; the cut must be written back in the choice's own numbering, or the same
+    choice comes back. Every flight is made infeasible and no core is found: no choice
+    is tried twice (before the cut was mapped back, 30 tries flew 2 choices)."""
+    instance = _triplets()
+    solver = Solver(instance)
+    assert solver.mission.symmetry_breaking
+    relaxations = Relaxations(solver.mission)
+    relaxations.bounds(["distance_nm"])
+    monkeypatch.setattr(covers, "_core", lambda *args: [])
+    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+        Status.INFEASIBLE, ("distance_nm",), None, None, None, None, None, 0.0))
+    choices = []
+    choose = relaxations.columns.cover
+
+    def spy(*args, **kwargs):
+        choice = choose(*args, **kwargs)
+        if choice is not None:
+            choices.append(frozenset(choice.items()))
+        return choice
+
+    monkeypatch.setattr(relaxations.columns, "cover", spy)
+    assert _plan(solver, relaxations) is None
+    assert len(choices) >= 2
+    assert len(set(choices)) == len(choices)
