@@ -27,7 +27,7 @@ CORE_SECONDS = 2.0
 """CP-SAT's time (one worker) to find the infeasible core of a choice."""
 
 PLAN_SECONDS = 10.0
-"""The most time a caller spends on one `route_plan` (`mpp.mobb.epsilon` for a front's
+"""The most time a caller spends on one `route_plan` (`mpp.mobb.certificate` for a front's
 points, `mpp.cp.solve.optimize` for its plan before the fixing levels)."""
 
 Pair = tuple[int, int]

@@ -61,7 +61,7 @@ then the tops in 30.6 and 21.7 s; docs/benchmarks.md)."""
 
 TOP_MARGIN = 5e-5
 """A front's ladders (`Ladder`'s ``close``) end this far (relative) below the best plan
-known: within the sweep's tie step (`mpp.mobb.epsilon.TIE_TOLERANCE`, 1e-4), so the plan
+known: within the sweep's tie step (`mpp.mobb.region.TIE_TOLERANCE`, 1e-4), so the plan
 attains the bound, and its proof is several times faster than the best plan's (t18_s1
 under a 6.38805 h cap: 14.9 s against 57.5 s for the plan at 3276.12 NM, its later
 makespan stage included; under 9.08585 h, 17.9 against 25.7 s; docs/benchmarks.md)."""

@@ -34,7 +34,7 @@ from mpp.cp.symmetry import canonical
 from mpp.front import covers, dominates, excess
 from mpp.model import Plan
 
-log = logging.getLogger("mpp.mobb")  # the certificate's progress (`mpp.mobb.epsilon`)
+log = logging.getLogger("mpp.mobb")  # the certificate's progress (`mpp.mobb.certificate`)
 
 FREED_UAVS = 3
 """Flying UAVs a neighbourhood frees (`docs/benchmarks.md`: three beat four at 25 tasks)."""

@@ -28,6 +28,17 @@ INF = 2**62
 
 Vector = tuple[int, ...]
 
+TIE_TOLERANCE = 1e-4
+"""Relative step of the epsilon bound below a point (`bound_below`)."""
+
+
+def bound_below(value: int) -> int:
+    """The epsilon bound under a point's CP value. A point skipped by the step is
+    within 1e-4 relative of the point that set the bound and no better in the earlier
+    objectives (that point was optimal for them): it is represented within MODEL.md's
+    1e-3 tolerance, and the loop does not walk a near-continuum of such points."""
+    return value - max(1, int(TIE_TOLERANCE * abs(value)))
+
 
 def inside(z: Sequence[int], u: Sequence[int]) -> bool:
     """Whether z lies strictly below u in every objective (z in C(u))."""

@@ -339,7 +339,7 @@ def test_a_front_ladder_ends_its_margin_below_the_best_plan(monkeypatch):
     best / (1 + close), which a front's certificate counts as the best plan's (within
     the sweep's tie step)."""
     from mpp.cp.fixing import TOP_MARGIN, Ladder
-    from mpp.mobb.epsilon import _attained
+    from mpp.mobb.certificate import _attained
 
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
     name = "distance_nm"

@@ -7,6 +7,7 @@ import pytest
 from bruteforce import TimingLP, beats, decisions, load, no_worse, pareto, split_clusters, trade_off
 
 import mpp
+import mpp.mobb.certificate as certificate
 import mpp.mobb.epsilon as epsilon
 from mpp.evaluate import evaluate
 from mpp.mobb import exact_front
@@ -150,11 +151,11 @@ def test_makespan_caps_certify_a_front_cut_after_its_two_ends(monkeypatch):
     objectives = ("distance_nm", "makespan_h")
     cut = exact_front(instance, objectives, max_subsolves=2)
     assert not cut.exact and len(cut) == 2
-    assert cut.stats["gap"] <= epsilon.CAP_STEP * 1.01
+    assert cut.stats["gap"] <= certificate.CAP_STEP * 1.01
     for b in brute_front(instance, objectives):
         assert any(all(e <= v * (1 + cut.stats["gap"]) + 1e-9 for e, v in zip(p, b, strict=True))
                    for p in cut.points)
-    monkeypatch.setattr(epsilon._Search, "lift_by_makespan", lambda *args: None)
+    monkeypatch.setattr(certificate.Certificate, "lift_by_makespan", lambda *args: None)
     uncapped = exact_front(instance, objectives, max_subsolves=2)
     assert uncapped.stats["gap"] > 0.4
 
@@ -184,7 +185,7 @@ def test_later_stages_cut_short_still_give_the_brute_force_front(monkeypatch):
     import mpp.cp.solve
 
     cuts = 0
-    solve = epsilon._Search.solve
+    solve = epsilon.Search.solve
 
     def counted(search, order, bounds):
         nonlocal cuts
@@ -196,7 +197,7 @@ def test_later_stages_cut_short_still_give_the_brute_force_front(monkeypatch):
         instance = load(name)
         monkeypatch.setattr(mpp.cp.solve, "MIN_STAGE_SECONDS", 0.0)
         monkeypatch.setattr(epsilon, "STAGE_EFFORT", 1e-6)
-        monkeypatch.setattr(epsilon._Search, "solve", counted)
+        monkeypatch.setattr(epsilon.Search, "solve", counted)
         cut = exact_front(instance, objectives)
         monkeypatch.undo()
         assert cut.exact
@@ -217,10 +218,10 @@ def test_a_cut_plan_is_dropped_whichever_of_two_comes_first(monkeypatch):
     the cut-stage test above met only under load: a proven f1 just below a found
     point's, and a cut stage that left it worse in f2."""
     from mpp.cp.solve import Result, Status
-    from mpp.mobb.epsilon import _Search
+    from mpp.mobb.epsilon import Search
 
     instance = load(CASES[0][0])
-    search = _Search(instance, CASES[0][1], deadline=None)
+    search = Search(instance, CASES[0][1], deadline=None)
     answers = iter([((1000, 50), 3), ((999, 60), 1), ((1000, 40), 3), ((1001, 45), 1),
                     ((1000, 44), 3)])
 
@@ -287,15 +288,16 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
     _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
     found = brute(instance, decision_sets)
     optimum = found.optima["distance_nm"]
-    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+    search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
                              hints=[found.plans["makespan_h"]])
+    cert = certificate.Certificate(search)
     relaxations = Relaxations(search.solver.mission, search.hints)
     lifted = relaxations.bounds(search.objectives)["distance_nm"]
     assert lifted < optimum * (1 - 1e-3)  # what the relaxation alone leaves open
     search.ideal[0] = lifted
-    monkeypatch.setattr(epsilon, "FIXING_MIN_BARRED", min_barred)
+    monkeypatch.setattr(certificate, "FIXING_MIN_BARRED", min_barred)
     monkeypatch.setattr(mpp.cp.fixing, "MIN_SETTLED", 1.1)  # no share of settled pairs will do
-    search.lift_by_fixing(search.ladder(relaxations), None)
+    cert.lift_by_fixing(cert.ladder(relaxations), None)
     if min_barred == 1.0:
         assert (search.ideal[0], search.found, search.subsolves) == (lifted, {}, 0)
         return
@@ -306,7 +308,7 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
 
 
 def _recording_ladder(built: list, bound: float) -> type:
-    """A stand-in for `epsilon.Ladder` that records the (duals, best, bounds) it is built
+    """A stand-in for `certificate.Ladder` that records the (duals, best, bounds) it is built
     with in ``built`` and climbs one level, proven empty, that bounds f1 by ``bound``."""
     from mpp.cp.fixing import Level
     from mpp.cp.solve import Result, Status
@@ -327,7 +329,7 @@ def _recording_ladder(built: list, bound: float) -> type:
 @pytest.mark.parametrize("at_ideal", [False, True])
 def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
         at_ideal, monkeypatch):
-    """`_Search.relax` climbs the fixing ladder before the makespan caps, for its share
+    """`Certificate.relax` climbs the fixing ladder before the makespan caps, for its share
     of the time; after them it climbs on, until the relaxations' deadline, exactly where
     the certified gap is then at the ideal f1 (which the caps cannot lower) and the
     ladder has not ended; elsewhere the corners that caps left get that time
@@ -352,15 +354,16 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
 
     _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
     found = brute(instance, decision_sets)
-    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+    search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
                              hints=[found.plans["makespan_h"]])
+    cert = certificate.Certificate(search)
     capped = []
-    monkeypatch.setattr(epsilon, "Ladder", Ladder)
-    monkeypatch.setattr(epsilon._Search, "_gap_at_ideal", lambda self: at_ideal)
-    monkeypatch.setattr(epsilon._Search, "lift_capped_corner",
+    monkeypatch.setattr(certificate, "Ladder", Ladder)
+    monkeypatch.setattr(certificate.Certificate, "_gap_at_ideal", lambda self: at_ideal)
+    monkeypatch.setattr(certificate.Certificate, "lift_capped_corner",
                         lambda self, relaxations, deadline: capped.append(deadline))
     deadline = time.monotonic() + 600.0
-    search.relax(deadline)
+    cert.relax(deadline)
     if at_ideal:  # all the time left before the caps, and what they left after them
         assert len(climbs) == 2 and climbs[1] == deadline and not capped
     else:  # half the time left before the caps; after them, the capped corners' levels
@@ -385,8 +388,9 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
 
     _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
     found = brute(instance, decision_sets)
-    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+    search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
                              hints=[found.plans["makespan_h"]])
+    cert = certificate.Certificate(search)
     (d, m), = search.known()
     search.ideal = [ideal * d, 0.8 * m]
     search.statements = [((None, m), stated * d)]
@@ -399,8 +403,8 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
         ("distance_nm", back_by): duals, ("distance_nm", None): object()}))
     built = []
     Ladder = _recording_ladder(built, 0.99 * d)
-    monkeypatch.setattr(epsilon, "Ladder", Ladder)
-    search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+    monkeypatch.setattr(certificate, "Ladder", Ladder)
+    cert.lift_capped_corner(relaxations, time.monotonic() + 60.0)
     units = mm.to_units("makespan_h", m) + mm.resolution_units("makespan_h")
     assert built == [(duals, d, {"makespan_h": units})]
     assert search.statements[-1] == ((None, m), 0.99 * d)
@@ -411,7 +415,7 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     relaxations.columns.duals[("distance_nm", math.ceil(1.5 * m / mm.time_unit_h) + 1)] = duals
     built.clear()
     monkeypatch.setattr(Ladder, "climb", lambda self, deadline: iter(()))
-    search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+    cert.lift_capped_corner(relaxations, time.monotonic() + 60.0)
     assert len(built) == 1
 
 
@@ -433,14 +437,15 @@ def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
 
     _, instance, decision_sets = small_mission(random.Random("sweep:19"), 400)
     found = brute(instance, decision_sets)
-    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None,
+    search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
                              hints=[found.plans["distance_nm"], found.plans["makespan_h"]])
+    cert = certificate.Certificate(search)
     (da, ma), (db, mb) = sorted(search.known())
     assert da < db and mb < ma
-    tight, sweep = ma * (1 - epsilon.CAP_STEP), search.cap_under(ma)
+    tight, sweep = ma * (1 - certificate.CAP_STEP), cert.cap_under(ma)
     assert mb < tight < sweep < ma
-    assert search._sweep_cap(tight) == sweep
-    assert search._sweep_cap(0.9 * mb) == 0.9 * mb  # no point within CAP_STEP above it
+    assert cert._sweep_cap(tight) == sweep
+    assert cert._sweep_cap(0.9 * mb) == 0.9 * mb  # no point within CAP_STEP above it
     search.ideal = [0.95 * da, 0.8 * mb]
     search.statements = [((None, tight), 0.97 * db)]
     mm = search.solver.mission
@@ -456,13 +461,13 @@ def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
                ("distance_nm", return_by(mm, tight)): object()}))
     built = []
     Ladder = _recording_ladder(built, 0.99 * db)
-    monkeypatch.setattr(epsilon, "Ladder", Ladder)
+    monkeypatch.setattr(certificate, "Ladder", Ladder)
     for _ in range(2):
-        search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+        cert.lift_capped_corner(relaxations, time.monotonic() + 60.0)
     assert relaxed == [sweep]
-    assert built == [(duals, db, {"makespan_h": search._cap_units(sweep)})]
+    assert built == [(duals, db, {"makespan_h": cert._cap_units(sweep)})]
     assert search.statements[1:] == [((None, sweep), 0.96 * db), ((None, sweep), 0.99 * db)]
-    assert {tight, sweep} <= search.caps_laddered
+    assert {tight, sweep} <= cert.caps_laddered
     assert min(c[0] for c in search.lower_bound_set().corners if c[1] <= tight) == 0.99 * db
 
 
@@ -483,22 +488,23 @@ def test_a_capped_corner_climbs_under_the_cap_that_closes_its_step(monkeypatch):
     from mpp.mobb.region import worst_corner
 
     _, instance, _ = small_mission(random.Random("sweep:19"), 400)
-    search = epsilon._Search(instance, ("distance_nm", "makespan_h"), None)
+    search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None)
+    cert = certificate.Certificate(search)
     a, b, c, d = (100.0, 10.0), (101.0, 6.6), (130.0, 6.0), (130.0, 6.5)
     monkeypatch.setattr(search, "known", lambda: [a, b, c, d])
-    tight = d[1] * (1 - epsilon.CAP_STEP)
+    tight = d[1] * (1 - certificate.CAP_STEP)
     search.ideal = [99.0, 5.95]
-    search.statements = [((None, search.cap_under(a[1])), 100.5), ((None, tight), 120.0)]
+    search.statements = [((None, cert.cap_under(a[1])), 100.5), ((None, tight), 120.0)]
     worst = worst_corner(search.known(), search.lower_bound_set().corners)
     assert worst == (120.0, 5.95)
-    closing = search.cap_under(b[1])
-    assert search._closing_cap(worst) == closing
-    assert search._sweep_cap(tight) == search.cap_under(d[1]) < closing
+    closing = cert.cap_under(b[1])
+    assert cert._closing_cap(worst) == closing
+    assert cert._sweep_cap(tight) == cert.cap_under(d[1]) < closing
     # the step from B to A; none beyond the slowest point; the step of C's makespan,
     # though B is nearer the corner
-    assert search._closing_cap((99.0, search.cap_under(a[1]))) == search.cap_under(a[1])
-    assert search._closing_cap((99.0, 10.5)) is None
-    assert search._closing_cap((99.5, c[1])) == closing
+    assert cert._closing_cap((99.0, cert.cap_under(a[1]))) == cert.cap_under(a[1])
+    assert cert._closing_cap((99.0, 10.5)) is None
+    assert cert._closing_cap((99.5, c[1])) == closing
     mm = search.solver.mission
     duals = object()
     relaxed = []
@@ -510,18 +516,18 @@ def test_a_capped_corner_climbs_under_the_cap_that_closes_its_step(monkeypatch):
     relaxations = SimpleNamespace(bound_by_makespan=bound_by_makespan, columns=SimpleNamespace(
         duals={("distance_nm", return_by(mm, closing)): duals}))
     built = []
-    monkeypatch.setattr(epsilon, "Ladder", _recording_ladder(built, 129.99))
-    search.lift_capped_corner(relaxations, time.monotonic() + 60.0)
+    monkeypatch.setattr(certificate, "Ladder", _recording_ladder(built, 129.99))
+    cert.lift_capped_corner(relaxations, time.monotonic() + 60.0)
     assert relaxed == [closing]
-    assert built == [(duals, c[0], {"makespan_h": search._cap_units(closing)})]
+    assert built == [(duals, c[0], {"makespan_h": cert._cap_units(closing)})]
     assert search.statements[2:] == [((None, closing), 121.0), ((None, closing), 129.99)]
-    assert {tight, closing} <= search.caps_laddered
+    assert {tight, closing} <= cert.caps_laddered
 
 
 def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monkeypatch):
     """With a time limit, the first sub-solve may take `FIRST_SOLVE_SHARE` of it, and an
     extreme after a sweep cut that early only `EXTREME_SHARE`: the rest goes to the
-    relaxations (`_Search.relax`), which get the run's whole deadline. The first solve is
+    relaxations (`Certificate.relax`), which get the run's whole deadline. The first solve is
     made to come back unproven, as at 25 tasks."""
     import time
 
@@ -538,7 +544,7 @@ def test_a_first_solve_cut_at_its_share_leaves_the_rest_to_the_certificate(monke
         return solve(solver, objective, bounds, **kwargs)
 
     monkeypatch.setattr(Solver, "solve", recorded)
-    monkeypatch.setattr(epsilon._Search, "relax",
+    monkeypatch.setattr(certificate.Certificate, "relax",
                         lambda search, deadline: relaxed.append(deadline - time.monotonic()))
     time_limit = 100.0
     cut = exact_front(load(CASES[0][0]), CASES[0][1], time_limit=time_limit)
@@ -571,19 +577,21 @@ def test_closing_by_levels_walks_the_front_to_its_end(monkeypatch):
     objectives = ("distance_nm", "makespan_h")
     truth = brute(instance, decision_sets)
     assert len(truth.front(objectives)) == 3
-    monkeypatch.setattr(epsilon._Search, "lift_by_makespan", lambda *args: None)
-    monkeypatch.setattr(epsilon._Search, "lift_capped_corner", lambda *args: None)
+    monkeypatch.setattr(certificate.Certificate, "lift_by_makespan", lambda *args: None)
+    monkeypatch.setattr(certificate.Certificate, "lift_capped_corner", lambda *args: None)
 
-    def closing(close: bool) -> epsilon._Search:
-        search = epsilon._Search(instance, objectives, None,
+    def closing(close: bool) -> certificate.Certificate:
+        search = epsilon.Search(instance, objectives, None,
                                  hints=[truth.plans["distance_nm"]])
+        cert = certificate.Certificate(search)
         if not close:
-            monkeypatch.setattr(epsilon._Search, "close_by_levels", lambda *args: None)
+            monkeypatch.setattr(certificate.Certificate, "close_by_levels", lambda *args: None)
         search.extremes()
-        search.relax(None)
-        return search
+        cert.relax(None)
+        return cert
 
-    search = closing(True)
+    cert = closing(True)
+    search = cert.search
     closed = search.closed_front()
     assert closed is not None
     gap = certified_gap(closed, search.lower_bound_set().corners)
@@ -596,5 +604,5 @@ def test_closing_by_levels_walks_the_front_to_its_end(monkeypatch):
         within = [d for d, m in plans if cap is None or m <= cap]
         assert least <= min(within, default=math.inf) + 1e-9
     assert not any(beats(b, p) for b in plans for p in closed)  # MODEL.md's second claim
-    assert len(search.caps_laddered) >= 2
-    assert closing(False).closed_front() is None
+    assert len(cert.caps_laddered) >= 2
+    assert closing(False).search.closed_front() is None
