@@ -1,17 +1,20 @@
 """Differential test: the exact solvers against the brute force on random tiny missions.
 
 For each of ``--n`` missions drawn by ``tests/random_missions.py`` (mission k from seed
-``f"{S}:{k}"``): the brute-force optimum of all six objectives against `mpp.optimize`
-(status OPTIMAL, plan passes `evaluate`, value within 1e-6 relative + 1e-9, bound not
-above the optimum), the brute-force fronts of two objective pairs (and, on every fourth
-mission, of the distance/makespan/fuel triple) against `mpp.exact_front` (1e-3
-relative, as tests/mobb/test_exact_front.py), and infeasibility both ways. With
+``f"{S}:{k}"``; with ``--generator scenario`` or ``twins``, by the independent
+``tests/scenario_missions.py``, mostly with interchangeable UAVs): the brute-force
+optimum of all six objectives against `mpp.optimize` (status OPTIMAL, plan passes
+`evaluate`, value within 1e-6 relative + 1e-9, bound not above the optimum), the
+brute-force fronts of two objective pairs (and, on every fourth mission, of the
+distance/makespan/fuel triple) against `mpp.exact_front` (1e-3 relative, as
+tests/mobb/test_exact_front.py), and infeasibility both ways. With
 ``--budgets``, each front is also cut after that many sub-solves: the certificate's path
 (relaxations, fixing levels, makespan caps), whose front must be the brute force's
 where it says it is exact, and otherwise within its certified gap of it. Every
 mismatching mission is written to ``--out``/<k>.json with both answers.
 
     python scripts/crosscheck.py --n 200 --seed 1 [--minutes 35] [--budgets 1,2,3]
+    python scripts/crosscheck.py --generator twins --n 100 --seed tw --budgets 1,2,3
     python scripts/crosscheck.py --minimise /tmp/crosscheck/17.json   # smallest repro
 
 ``--minimise`` greedily deletes UAVs, tasks, GCSs, NFZs, dependencies and per-UAV
@@ -40,6 +43,7 @@ from random_missions import (  # noqa: E402
     decision_list,
     small_mission,
 )
+from scenario_missions import small_scenario  # noqa: E402
 
 from mpp.errors import InstanceError  # noqa: E402
 from mpp.io import instance_from_dict  # noqa: E402
@@ -55,10 +59,19 @@ def fronts_for(k: int) -> list[tuple[str, ...]]:
     return [PAIRS[0], PAIRS[1 + k % 2]] + ([TRIPLE] if k % 4 == 0 else [])
 
 
+GENERATORS = {
+    "random": small_mission,
+    "scenario": small_scenario,
+    "twins": lambda rng, limit: small_scenario(rng, limit, twins=True),
+}
+"""How missions are drawn (``--generator``): `random_missions.small_mission`, or
+`scenario_missions.small_scenario` (mostly twins with ``twins``)."""
+
+
 def check_mission(k: int, seed: str, limit: int, fronts: bool,
-                  budgets: Sequence[int] = ()) -> dict:
+                  budgets: Sequence[int] = (), generator: str = "random") -> dict:
     rng = random.Random(f"{seed}:{k}")
-    data, instance, decision_sets = small_mission(rng, limit)
+    data, instance, decision_sets = GENERATORS[generator](rng, limit)
     began = time.perf_counter()
     reference = brute(instance, decision_sets)
     brute_s = time.perf_counter() - began
@@ -157,6 +170,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-fronts", action="store_true")
     ap.add_argument("--budgets", default="", help="also cut each front after these "
                     "numbers of sub-solves (comma-separated)")
+    ap.add_argument("--generator", choices=sorted(GENERATORS), default="random",
+                    help="random (tests/random_missions.py) or scenario / twins "
+                    "(tests/scenario_missions.py)")
     ap.add_argument("--out", default="/tmp/crosscheck")
     ap.add_argument("--minimise", metavar="JSON", help="shrink a mismatch file's mission")
     args = ap.parse_args(argv)
@@ -181,7 +197,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.minutes is not None and time.monotonic() - began > 60 * args.minutes:
             print(f"time is up after {checked} missions")
             break
-        res = check_mission(k, args.seed, args.limit, not args.no_fronts, budgets)
+        res = check_mission(k, args.seed, args.limit, not args.no_fronts, budgets,
+                            args.generator)
         checked += 1
         feasible += res["feasible"]
         ends.update(res["cut"])

@@ -59,6 +59,33 @@ def test_exact_front_matches_brute_force(seed, objectives):
     assert not problems, f"{data}\n{_show(problems)}"
 
 
+SCENARIOS = [("s1:29", False), ("s1:53", False), ("s1:155", False), ("s1:378", False),
+             ("tw:1", True), ("tw:110", True)]
+"""Feasible missions of the independent generator (`scenario_missions`, ``True``: its
+twins' mode), each with two or three interchangeable UAVs, all but tw:1 with two- or
+three-UAV tasks (s1:378), with Allen chains (s1:29, s1:155, tw:1), a no-fly wall (s1:53,
+s1:155), capacity-1 GCSs and fuel, range or autonomy that binds."""
+
+
+@pytest.mark.parametrize(("seed", "twins"), SCENARIOS)
+def test_scenario_missions_match_brute_force(seed, twins):
+    """The optima, and the distance/makespan front whole and cut after two sub-solves
+    (the certificate's path: exact where it says so, else within its gap)."""
+    from scenario_missions import small_scenario
+
+    from mpp.cp.symmetry import interchangeable
+
+    data, instance, decision_sets = small_scenario(random.Random(seed), LIMIT * 2, twins)
+    reference = brute(instance, decision_sets)
+    assert reference.vectors and not reference.suspicious, "the seeds are chosen feasible"
+    assert interchangeable(instance), "the seeds are chosen with twins"
+    problems = check_optima(instance, reference, workers=1)
+    for budget in (None, 2):
+        problems += check_front(instance, reference, ("distance_nm", "makespan_h"),
+                                time_limit=60, workers=1, max_subsolves=budget)
+    assert not problems, f"{data}\n{_show(problems)}"
+
+
 @pytest.mark.parametrize("seed", KNOWN_BAD_SEEDS)
 def test_formerly_bad_seed(seed):
     """These once came back with a task a few 1e-5 h early (the decoder's LP was capped by
