@@ -86,6 +86,13 @@ LEVEL_RATIO = 1.5
 empty: t25_s2's levels took 2.4-3.3 times as long half as far again, 8.8 times twice as
 far (`docs/benchmarks.md`)."""
 
+LEVEL_GROWTH = 3.0
+"""No level of a `Ladder` starts with less time left than this many times the last
+proven empty took: the next lies `LEVEL_RATIO` as far above L and takes about three
+times as long (t25_s2, above; t25_s1's levels under a makespan cap 1.6, 1.8, 4.1, 22.7,
+then 119.0 s). A level started anyway is cut short and proves next to nothing, and the
+time goes to what follows: the caps, the next ladder or the front's completion."""
+
 
 @dataclass(frozen=True)
 class Fixing:
@@ -284,8 +291,9 @@ class Ladder:
         return min(self.last, self.duals.bound + step * self.scale)
 
     def climb(self, deadline: float | None = None) -> Iterator[Level]:
-        """The levels solved until ``deadline`` (`time.monotonic`): one cut short by it
-        or proven empty in more than the time left is the last of this call."""
+        """The levels solved until ``deadline`` (`time.monotonic`): one cut short by it,
+        or proven empty in more than a `LEVEL_GROWTH`-th of the time left, is the last
+        of this call."""
         def left() -> float:
             return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
 
@@ -345,7 +353,7 @@ class Ladder:
                 self.step = (self.proven + self.cut) / 2
             else:
                 self.over = True
-            if result.status != Status.INFEASIBLE or left() < result.seconds:
+            if result.status != Status.INFEASIBLE or left() < LEVEL_GROWTH * result.seconds:
                 return
 
 

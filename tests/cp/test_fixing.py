@@ -260,11 +260,11 @@ def test_the_ladder_bounds_the_pairs_of_the_uavs_whose_sets_are_not_listed(monke
     assert {w for _, w in unlisted.through} <= set(_twins(solver.mission).get(u, (u,)))
 
 
-@pytest.mark.parametrize("seconds, solved", [(0.0, None), (3600.0, 1)])
+@pytest.mark.parametrize("seconds, solved", [(0.0, None), (250.0, 1), (3600.0, 1)])
 def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved, monkeypatch):
     """Each level proven empty (here by a stub, in ``seconds``) is followed by the next,
-    up to the best plan, unless it took longer than the time left: the next would take
-    longer still, so the ladder stops there."""
+    up to the best plan, unless the time left is less than `LEVEL_GROWTH` times what it
+    took (250 s of 600: the next would take about 750 s), so the ladder stops there."""
     import time
 
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
