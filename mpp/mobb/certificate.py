@@ -78,7 +78,7 @@ class Certificate:
         where it is there after the caps, the levels go on with the time they left, and
         elsewhere the levels under the caps lift the corners the caps left
         (`lift_capped_corner`). The caps and those levels go in rounds until a round
-        proves and finds nothing, or the certificate closes (`closed`); then, where the
+        proves and finds nothing, or the certificate closes (`Search.closed`); then, where the
         least f1 is proven, the levels under caps at the sweep's step close it
         (`close_by_levels`)."""
         search = self.search

@@ -385,7 +385,7 @@ def exact_front(instance: Instance, objectives: Sequence[str], *,
                 search.max_subsolves = max(0, max_subsolves - reserve)
             search.run()
             search.max_subsolves = max_subsolves
-            if solves_until is not None:  # a sweep cut early leaves the rest to `relax`
+            if solves_until is not None:  # a sweep cut early leaves the rest to `Certificate.relax`
                 search.deadline = min(solves_until, time.monotonic()
                                       + reserve * EXTREME_SHARE * time_limit)
             if not search.proven:
