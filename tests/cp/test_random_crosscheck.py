@@ -14,8 +14,10 @@ from pathlib import Path
 
 import pytest
 from random_missions import brute, check_front, check_optima, close, small_mission
+from scenario_missions import small_scenario
 
 from mpp.cp.solve import Solver, Status
+from mpp.cp.symmetry import interchangeable
 from mpp.evaluate import evaluate
 from mpp.io import instance_from_dict
 
@@ -71,10 +73,6 @@ s1:155), capacity-1 GCSs and fuel, range or autonomy that binds."""
 def test_scenario_missions_match_brute_force(seed, twins):
     """The optima, and the distance/makespan front whole and cut after two sub-solves
     (the certificate's path: exact where it says so, else within its gap)."""
-    from scenario_missions import small_scenario
-
-    from mpp.cp.symmetry import interchangeable
-
     data, instance, decision_sets = small_scenario(random.Random(seed), LIMIT * 2, twins)
     reference = brute(instance, decision_sets)
     assert reference.vectors and not reference.suspicious, "the seeds are chosen feasible"
