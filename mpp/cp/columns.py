@@ -35,6 +35,7 @@ unit; costs floored in `COST_SCALE` units).
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from collections.abc import Iterable, Mapping, Sequence
@@ -45,7 +46,7 @@ from ortools.linear_solver import pywraplp
 from ortools.sat.python import cp_model
 
 from mpp.cp.floors import SUMMED
-from mpp.cp.labelling import MAX_TASKS, Labelling
+from mpp.cp.labelling import MAX_TASKS, Labelling, flown_back
 from mpp.cp.model import DEPOT, MissionModel
 from mpp.cp.relaxation import BOUND_DERATE, RoutingLP
 from mpp.cp.route_rules import RouteRules, route_rules
@@ -99,6 +100,9 @@ class Route(NamedTuple):
     tasks: frozenset[int]
     values: Mapping[str, float]
     back: int
+    path: tuple[int, ...]
+    """Its tasks' positions in ``mission.nodes[u]`` in the order it flies them: a
+    narrower mission re-checks and re-costs the route from it (`carried`)."""
 
 
 def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
@@ -112,8 +116,9 @@ def plan_routes(mission: MissionModel, plans: Iterable[Plan]) -> list[Route]:
         for uav_id, line in verdict.timelines.items():
             tasks = frozenset(inst.task_index[v.task] for v in line.visits)
             values = {name: getattr(line, name) for name in SUMMED}
-            routes.append(Route(inst.uav_index[uav_id], tasks, values,
-                                math.ceil(line.return_h / q)))
+            u = inst.uav_index[uav_id]
+            path = tuple(mission.nodes[u].index(inst.task_index[v.task]) for v in line.visits)
+            routes.append(Route(u, tasks, values, math.ceil(line.return_h / q), path))
     return routes
 
 
@@ -135,6 +140,25 @@ def route_costs(relaxation: RoutingLP, rules: RouteRules, name: str,
     tasks = [relaxation.task_cost[t, u][name] - (0.0 if duals is None else duals[t])
              for t in rules.tasks]
     return legs, tasks
+
+
+def carried(columns: ColumnGeneration, routes: Iterable[Route], name: str) -> list[Route]:
+    """The ``routes`` of a wider mission's generation that ``columns``' mission still lets
+    fly in their order (every route rule, budgets included), each at its least return
+    and its cost in ``name`` there: the first columns of a narrower generation."""
+    kept = []
+    for route in routes:
+        rules = columns.rules(route.u)
+        back = flown_back(rules, route.path)
+        legs = list(itertools.pairwise([DEPOT, *(k + 1 for k in route.path), DEPOT]))
+        if back is None or any(
+                sum(budget.legs[leg] for leg in legs) + sum(budget.tasks[k] for k in route.path)
+                > budget.most for budget in rules.budgets):
+            continue
+        leg_costs, task_costs = route_costs(columns.relaxation, rules, name)
+        value = sum(leg_costs[leg] for leg in legs) + sum(task_costs[k] for k in route.path)
+        kept.append(Route(route.u, route.tasks, {name: value}, back, route.path))
+    return kept
 
 
 def _enters(value: float, reduced: float) -> bool:
@@ -215,8 +239,8 @@ class _Pricing:
         if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
             return Answer(trivial / COST_SCALE, [], False, exhausted)
         bound = min(0.0, max(trivial, self.solver.best_objective_bound) / COST_SCALE)
-        return Answer(bound, [Route(self.u, tasks, {name: value}, back)
-                              for tasks, value, back in met.routes[-ROUTES_PER_SOLVE:]],
+        return Answer(bound, [Route(self.u, tasks, {name: value}, back, path)
+                              for tasks, value, back, path in met.routes[-ROUTES_PER_SOLVE:]],
                       status == cp_model.OPTIMAL, exhausted)
 
     def least_visiting(self, name: str, duals: Sequence[float], k: int, effort: float,
@@ -270,10 +294,19 @@ class _Routes(cp_model.CpSolverSolutionCallback):
                           if self.boolean_value(v))
         value = sum(c for c, lit in self.costs if self.boolean_value(lit))
         if _enters(value, value - sum(self.duals[t] for t in tasks) - self.once):
-            self.routes.append((tasks, value, self.value(self.pricing.back)))
+            self.routes.append((tasks, value, self.value(self.pricing.back), self._path()))
             if self.quick and len(self.routes) >= ROUTES_PER_SOLVE:
                 self.enough = True
                 self.stop_search()  # columns enough: the bound comes when none are left
+
+    def _path(self) -> tuple[int, ...]:
+        """The solution's tasks (positions) in the order its circuit flies them."""
+        after = {i: j for (i, j), lit in self.pricing.legs.items() if self.boolean_value(lit)}
+        path, node = [], after[DEPOT]
+        while node != DEPOT:
+            path.append(node - 1)
+            node = after[node]
+        return tuple(path)
 
 
 class ColumnGeneration:
@@ -281,9 +314,13 @@ class ColumnGeneration:
     needed (within the deadline: at 100 tasks each takes a while), and they and the
     routes found are kept across calls."""
 
-    def __init__(self, relaxation: RoutingLP, routes: Sequence[Route] = ()) -> None:
+    def __init__(self, relaxation: RoutingLP, routes: Sequence[Route] = (),
+                 calm: bool = False) -> None:
         self.relaxation = relaxation
         self.routes = list(routes)
+        self.calm = calm
+        """Whether ``routes`` come from a converged generation of a wider mission
+        (`carried`), so that its duals are calm from the first iteration (`_price`)."""
         mission = relaxation.mission
         self.flyers = [u for u in range(len(mission.instance.uavs)) if mission.nodes[u]]
         self._rules: dict[int, RouteRules] = {}
@@ -308,11 +345,12 @@ class ColumnGeneration:
         return self._pricing[u]
 
     def bound(self, name: str, time_limit: float = math.inf, floor: float = 0.0,
-              makespan: float | None = None) -> float:
+              makespan: float | None = None, enough: float = math.inf) -> float:
         """A lower bound on ``name`` (one of `SUMMED`) over every plan (of makespan at
         most ``makespan`` hours, if given: every route back by then), the best
-        Lagrangian bound of the iterations until the master LP's optimum is proven,
-        `MAX_ITERATIONS` or ``time_limit`` seconds; at least ``floor`` (a known bound)."""
+        Lagrangian bound of the iterations until the master LP's optimum is proven, the
+        bound reaches ``enough``, `MAX_ITERATIONS` or ``time_limit`` seconds; at least
+        ``floor`` (a known bound)."""
         deadline = time.monotonic() + time_limit
         mission = self.relaxation.mission
         back_by = None if makespan is None else return_by(mission, makespan)
@@ -355,7 +393,7 @@ class ColumnGeneration:
                     back_by is None or route.back <= back_by):
                 add(route)
         best = floor
-        calm = back_by is not None  # from the routes of the generation over every plan
+        calm = self.calm or back_by is not None  # from the routes of a converged generation
         for _ in range(MAX_ITERATIONS):
             if lp.Solve() != pywraplp.Solver.OPTIMAL:
                 break
@@ -377,7 +415,7 @@ class ColumnGeneration:
             calm = calm or bound > 0
             self.routes += found
             changed = [add(route) for route in found]  # all added, not just the first
-            if not any(changed) or bound >= master - 1e-7 * abs(master):
+            if not any(changed) or bound >= master - 1e-7 * abs(master) or best >= enough:
                 break
         return best
 
@@ -528,7 +566,7 @@ class ColumnGeneration:
             flown = frozenset(rules.tasks[k] for k in path)
             value = reduced + sum(duals[t] for t in flown)
             if _enters(value, reduced - once):
-                routes.append(Route(u, flown, {name: value}, back))
+                routes.append(Route(u, flown, {name: value}, back, tuple(path)))
         return priced.least, routes[:ROUTES_PER_SOLVE]
 
 

@@ -22,7 +22,7 @@ With FT_u the flight time of UAV u, MODEL.md's sums are linear in FT_u and in th
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import NamedTuple
@@ -118,6 +118,9 @@ class MissionModel:
     """Order interchangeable UAVs by their first task (`mpp.cp.symmetry`): off where the
     caller fixes decisions of a given plan (`mpp.cp.complete`), on elsewhere (a hint is
     relabelled first: `Solver`)."""
+    start_within: Mapping[int, tuple[int, int]] = field(default_factory=dict)
+    """Task -> the CP units its start lies within (unfixed tasks; the time network
+    narrows the others accordingly): a piece of the plans (`mpp.cp.start_tree`)."""
     model: cp_model.CpModel = field(default_factory=cp_model.CpModel)
     groups: dict[str, cp_model.IntVar] = field(default_factory=dict)
 
@@ -167,7 +170,7 @@ class MissionModel:
             if task.fixed:
                 self.start[t] = m.new_constant(self.fixed_units[t])
             else:
-                self.start[t] = m.new_int_var(0, H, f"S_{task.id}")
+                self.start[t] = m.new_int_var(*self.start_within.get(t, (0, H)), f"S_{task.id}")
         self.x: dict[tuple[int, int], cp_model.IntVar] = {}
         self.sensor: dict[tuple[int, int, str], cp_model.IntVar] = {}
         for u, uav in enumerate(uavs):
@@ -350,8 +353,9 @@ class MissionModel:
         n = len(self.instance.tasks)
         edges = []
         for t in range(n):
-            low = self.fixed_units[t] if self.fixed_units[t] is not None else 0
-            high = self.fixed_units[t] if self.fixed_units[t] is not None else self.horizon
+            low, high = self.start_within.get(t, (0, self.horizon))
+            if self.fixed_units[t] is not None:
+                low = high = self.fixed_units[t]
             edges += [(n, t, low), (t, n, -high)]
         if not self.explain:
             for _, tl, tr, op, c in self._allen_differences():

@@ -27,6 +27,7 @@ from mpp.cp.covers import PLAN_SECONDS, route_plan
 from mpp.cp.fixing import TOP_MARGIN, Ladder, Level
 from mpp.cp.floors import SUMMED
 from mpp.cp.solve import Solver, Status
+from mpp.cp.start_tree import StartTree, coupled_tasks
 from mpp.mobb.region import (
     TIE_TOLERANCE,
     bound_below,
@@ -94,6 +95,8 @@ class Certificate:
         summed = self.objectives[0] in SUMMED
         if summed and not _attained(search.known(), search.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
+        if summed and not _attained(search.known(), search.ideal[0]):
+            self.lift_by_starts(relaxations, deadline)
         capped = summed and self.objectives[1:] == ("makespan_h",)
         ladder = None
         if summed and not _attained(search.known(), search.ideal[0]):
@@ -122,6 +125,26 @@ class Certificate:
             rounds = self._progress() != before
         if capped and _attained(self.search.known(), self.search.ideal[0]):
             self.close_by_levels(relaxations, deadline)
+
+    def lift_by_starts(self, relaxations: Relaxations, deadline: float | None) -> None:
+        """Raise the ideal f1 by the tree over the coupled tasks' starts (`StartTree`),
+        from the route relaxation over every plan, with `STARTS_SHARE` of the time left:
+        where tasks that two UAVs fly or Allen relations tie start at any time, it lifts
+        what the levels cannot (t25_s1: 5244 to 5375 NM in 5 min, the levels 5264 in
+        the same time; `docs/benchmarks.md`). It stops sooner where the least piece
+        holds every coupled start within `MIN_WIDTH_H`."""
+        mission = self.solver.mission
+        known = [point[0] for point in self.search.known()]
+        if not coupled_tasks(mission.instance) or not known or not mission.x:
+            return
+        began = time.monotonic()
+        stop = None if deadline is None else began + STARTS_SHARE * _left(deadline)
+        tree = StartTree(mission, relaxations.columns, self.objectives[0],
+                         self.search.ideal[0])
+        lifted = tree.lift(min(known), stop)
+        log.info("starts: %s >= %.6g over every plan (%d pieces, %.1f s)", self.objectives[0],
+                 lifted, tree.pieces, time.monotonic() - began)
+        self.search.ideal[0] = max(self.search.ideal[0], lifted)
 
     def _progress(self) -> tuple:
         """What the certificate's rounds change: the statements, the ideal point and
@@ -440,6 +463,10 @@ FIXING_MIN_BARRED = 1 / 3
 share: on the 25-task rung its levels were proven where they barred 42 % (t25_s2) and
 cut short, taking the makespan caps' time, where they barred 5-22 % (t25_s1, t25_s3;
 `docs/benchmarks.md`)."""
+
+STARTS_SHARE = 0.5
+"""Share of the time left after the ideal point's flight that `Certificate.lift_by_starts`
+may spend; the levels get `FIXING_SHARE` of what remains."""
 
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that
