@@ -246,7 +246,8 @@ class Ladder:
     a proof there makes it the optimum. The fewer plans a level keeps, the more pairs it
     bars, so the low levels are proven fast where L is close to the optimum, and the
     higher ones take ever longer (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s).
-    So the first level lies `FIXING_STEP` (relative) above the duals' bound L, and each
+    So the first level lies `FIXING_STEP` (relative) above the duals' bound L (or above
+    ``known``, a bound already proven there, if it is higher), and each
     level proven empty is followed by one `LEVEL_RATIO` times as far above L (or by
     the last level, if that one would lie within `FIXING_STEP` below it); after a level cut
     short, the next halves the way towards the last proven one, down to steps
@@ -266,7 +267,8 @@ class Ladder:
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
                  min_barred: float = 0.0, bounds: Mapping[str, int] | None = None,
-                 then: Sequence[str] = (), close: float = 0.0) -> None:
+                 then: Sequence[str] = (), close: float = 0.0, known: float = -math.inf
+                 ) -> None:
         self.solver, self.columns, self.duals, self.bounds = solver, columns, duals, bounds
         self.objectives = (duals.name, *then)
         self.best, self.hint, self.workers, self.min_barred = best, hint, workers, min_barred
@@ -280,9 +282,13 @@ class Ladder:
         """The pairs' bounds (`through_bounds`), computed only for the UAVs whose task
         sets a level does not list (theirs bar more: 84 pairs of t25_s1's at 0.25 %
         above L, where the bounds bar 44), and those UAVs."""
-        self.proven, self.cut, self.step = 0.0, math.inf, min(FIXING_STEP, self.top)
+        self.known = max(0.0, (known - duals.bound) / self.scale)
+        """The step of ``known``, a bound already proven over the ladder's plans (the
+        start tree's, above L: `mpp.cp.start_tree`): no level lies at or below it."""
+        self.proven, self.cut = self.known, math.inf
+        self.step = min(self.known + FIXING_STEP, self.top)
         """The highest step proven empty, the least cut short, and the next."""
-        self.over = False
+        self.over = self.known >= self.top
         """Whether the ladder has ended: the optimum is proven, a level has a plan or
         the first bars too few pairs."""
 
@@ -320,7 +326,7 @@ class Ladder:
                     uavs=unbounded)
                 self.bounded |= set(unbounded)  # the sets listed stay: their bars did not change
                 fixing = fix(mission, self.duals, self.through, most, self.columns, fixing.sets)
-            if self.proven == 0 and len(fixing.barred) < self.min_barred * pairs and (
+            if self.proven == self.known and len(fixing.barred) < self.min_barred * pairs and (
                     settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True
                 return

@@ -32,6 +32,12 @@ MIN_WIDTH_H = 0.1
 t25_s1 the least piece's bound stopped rising once every coupled start was within
 0.3 h, and 120 more splits down to 0.14 h lifted nothing (docs/benchmarks.md)."""
 
+STALL_PIECES = 32
+"""The tree stops when this many halves in a row leave its bound where it was: where the
+pieces' relaxations stay below a bound the levels proved (t25_s2: they lifted 5810 to
+5976 NM in 70 s, the tree to 5851 in 242 s), splitting lifts nothing, and on t25_s1 the
+bound rose after 12-16 halves that closed the far ends of the windows."""
+
 OVERLAP_UNITS = 2
 """CP units the two halves of a split share: a plan's starts map to CP units within
 rounding, so halves that overlap by more than it hold every plan between them."""
@@ -71,6 +77,8 @@ class StartTree:
     root: float
     pieces: int = 0
     """Pieces bounded so far (`lift`)."""
+    stalled: int = 0
+    """Halves bounded since the tree's bound last rose."""
 
     def __post_init__(self) -> None:
         self.coupled = coupled_tasks(self.mission.instance)
@@ -83,13 +91,14 @@ class StartTree:
              ) -> float:
         """A lower bound on ``name`` over every plan, at least the root's: split the
         least open piece on the coupled task of widest window, at its middle, and bound
-        each half, until ``deadline``, `most_pieces` halves, or the least open piece has
-        no task left to split; halves whose bound reaches ``best`` (the least value of a
+        each half, until ``deadline``, `most_pieces` halves, `STALL_PIECES` halves in a
+        row that leave the bound where it was, or the least open piece has no task left
+        to split; halves whose bound reaches ``best`` (the least value of a
         known plan) hold no plan better than it and are closed, and the bound is at most
         ``best``."""
         while self._open and self._open[0].bound < best:
             if (deadline is not None and time.monotonic() >= deadline) or (
-                    self.pieces >= most_pieces):
+                    self.pieces >= most_pieces or self.stalled >= STALL_PIECES):
                 break
             piece = self._open[0]
             task = max(self.coupled, key=lambda t: _width(piece.windows[t]), default=None)
@@ -102,6 +111,8 @@ class StartTree:
                 child = self._bound({**piece.within, task: half}, piece, best, deadline)
                 if child is not None:
                     heapq.heappush(self._open, child)
+            rose = not self._open or self._open[0].bound > piece.bound
+            self.stalled = 0 if rose else self.stalled + 2
         return min([best] + [piece.bound for piece in self._open[:1]])
 
     def _bound(self, within: dict[int, tuple[int, int]], parent: Piece, best: float,

@@ -3,14 +3,16 @@
 Where the epsilon-constraint sweep (`mpp.mobb.epsilon`) runs out of time at 18 tasks and
 more, its CP-SAT sub-solves prove little. `Certificate.relax` proves more with the time
 left, for summed objectives (distance, fuel, flight time, cost): the routing and route
-relaxations' bounds (`mpp.cp.columns`) raise the ideal point; plans flown from the
-route relaxation's best choice of routes (`mpp.cp.covers.route_plan`) join the points;
-CP-SAT over the plans of f1 at most rising levels, with the pairs the relaxation's
-duals bar fixed (`mpp.cp.fixing.Ladder`), lifts the ideal f1 above the relaxation's;
-and for (summed, makespan) fronts the same relaxation and levels under makespan caps
-add statements "every plan of makespan at most b has f1 >= LB" to the search's lower
-bound set, up to closing it (`Search.closed_front`: an exact front). Each step is
-logged at INFO on ``mpp.mobb``: the command line prints them as progress.
+relaxations' bounds (`mpp.cp.columns`) raise the ideal point; plans flown from the route
+relaxation's best choice of routes (`mpp.cp.covers.route_plan`) join the points; a tree
+over the coupled tasks' starts (`mpp.cp.start_tree.StartTree`) lifts the ideal f1 where
+the relaxation lets each UAV time them alone; CP-SAT over the plans of f1 at most rising
+levels, with the pairs the relaxation's duals bar fixed (`mpp.cp.fixing.Ladder`), lifts
+the ideal f1 above the relaxation's; and for (summed, makespan) fronts the same
+relaxation and levels under makespan caps add statements "every plan of makespan at most
+b has f1 >= LB" to the search's lower bound set, up to closing it
+(`Search.closed_front`: an exact front). Each step is logged at INFO on ``mpp.mobb``:
+the command line prints them as progress.
 """
 
 from __future__ import annotations
@@ -67,21 +69,22 @@ class Certificate:
         return self.search.solver
 
     def relax(self, deadline: float | None) -> None:
-        """For a front cut short, where no sub-solve proved the ideal: raise the ideal
-        point of summed objectives to the routing and route relaxations' bounds
-        (`mpp.cp.columns`, its columns started from the plans found and hinted) and
-        fly the routes' best choice (`route_plan`) unless a point attains the bound,
-        lift it by the fixing levels (`lift_by_fixing`) unless a point attains it;
-        then, for (summed, makespan) fronts, add the route relaxation's statements
-        under makespan caps (`lift_by_makespan`); until ``deadline``. The levels get
-        `FIXING_SHARE` of the time, or all of it where makespan caps follow but the
-        certified gap is at the ideal f1, which they cannot lower (`_gap_at_ideal`);
-        where it is there after the caps, the levels go on with the time they left, and
-        elsewhere the levels under the caps lift the corners the caps left
-        (`lift_capped_corner`). The caps and those levels go in rounds until a round
-        proves and finds nothing, or the certificate closes (`Search.closed`); then, where the
-        least f1 is proven, the levels under caps at the sweep's step close it
-        (`close_by_levels`)."""
+        """For a front cut short, where no sub-solve proved the ideal: raise the ideal point of
+        summed objectives to the routing and route relaxations' bounds
+        (`mpp.cp.columns`, its columns started from the plans found and hinted) and fly
+        the routes' best choice (`route_plan`) unless a point attains the bound, lift it
+        by the fixing levels (`lift_by_fixing`) unless a point attains it, and then,
+        where the certified gap is at the ideal f1, by the tree over coupled starts
+        (`lift_by_starts`); then, for (summed, makespan) fronts, add the route
+        relaxation's statements under makespan caps (`lift_by_makespan`); until
+        ``deadline``. The levels get `FIXING_SHARE` of the time, or all of it where
+        makespan caps follow but the certified gap is at the ideal f1, which they cannot
+        lower (`_gap_at_ideal`); where it is there after the caps, the levels go on with
+        the time they left, and elsewhere the levels under the caps lift the corners the
+        caps left (`lift_capped_corner`). The caps and those levels go in rounds until a
+        round proves and finds nothing, or the certificate closes (`Search.closed`);
+        then, where the least f1 is proven, the levels under caps at the sweep's step
+        close it (`close_by_levels`)."""
         search = self.search
         plans = [r.plan for r in search.found.values() if r.plan is not None] + list(search.hints)
         relaxations = Relaxations(self.solver.mission, plans)
@@ -95,8 +98,6 @@ class Certificate:
         summed = self.objectives[0] in SUMMED
         if summed and not _attained(search.known(), search.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
-        if summed and not _attained(search.known(), search.ideal[0]):
-            self.lift_by_starts(relaxations, deadline)
         capped = summed and self.objectives[1:] == ("makespan_h",)
         ladder = None
         if summed and not _attained(search.known(), search.ideal[0]):
@@ -107,6 +108,8 @@ class Certificate:
             ladder = self.ladder(relaxations)
             if ladder is not None:
                 self.lift_by_fixing(ladder, stop)
+        if summed and not _attained(search.known(), search.ideal[0]) and self._gap_at_ideal():
+            self.lift_by_starts(relaxations, deadline)
         rounds, first_round = capped, True
         while rounds and _left(deadline) > 0 and not self.search.closed():
             before = self._progress()
@@ -201,7 +204,7 @@ class Certificate:
         # no hint: the last level lies `TOP_MARGIN` below the best plan, so no level has it
         return Ladder(self.solver, relaxations.columns, duals, min(known), None,
                       self.search.workers, FIXING_MIN_BARRED, then=self.objectives[1:2],
-                      close=TOP_MARGIN)
+                      close=TOP_MARGIN, known=self.search.ideal[0])
 
     def lift_by_fixing(self, ladder: Ladder, deadline: float | None) -> None:
         """Raise the ideal f1 by CP-SAT over the plans of f1 at most rising levels, with
@@ -317,7 +320,7 @@ class Certificate:
         self._log_gap(f"the levels {whose}under makespan_h <= {cap:.6g} get the time left")
         ladder = Ladder(self.solver, relaxations.columns, duals, best, None,
                         self.search.workers, FIXING_MIN_BARRED, {"makespan_h": units},
-                        then=("makespan_h",), close=TOP_MARGIN)
+                        then=("makespan_h",), close=TOP_MARGIN, known=self.search.ideal[0])
         for level in ladder.climb(deadline):
             self._take(level, f"with makespan_h <= {cap:.6g}")
             self.search.statements.append(((None, cap), level.bound))

@@ -333,6 +333,26 @@ def test_a_level_just_below_the_best_plan_is_skipped_for_it(monkeypatch):
     assert ladder.over
 
 
+def test_a_ladder_starts_above_a_bound_already_known(monkeypatch):
+    """With a bound 1 % above L known (the start tree's), the first level lies
+    `FIXING_STEP` above it and the next `LEVEL_RATIO` times as far above L as that one;
+    with a known bound at the best plan, no level is solved."""
+    from mpp.cp.fixing import FIXING_STEP, LEVEL_RATIO, Ladder
+
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    name = "distance_nm"
+    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+        Status.INFEASIBLE, (name,), None, None, None, None, None, 1.0))
+    best = duals.bound * 1.1
+    known = duals.bound * 1.01
+    climbed = [level.most / duals.bound - 1
+               for level in Ladder(solver, relaxations.columns, duals, best, known=known).climb()]
+    first = 0.01 + FIXING_STEP
+    assert climbed[:2] == pytest.approx([first, LEVEL_RATIO * first])
+    ladder = Ladder(solver, relaxations.columns, duals, best, known=best)
+    assert ladder.over and list(ladder.climb()) == []
+
+
 def test_a_front_ladder_ends_its_margin_below_the_best_plan(monkeypatch):
     """With ``close``, the last level lies that far below the best plan, unhinted (no
     plan is expected there): proven empty, it ends the ladder with the bound

@@ -315,7 +315,7 @@ def _recording_ladder(built: list, bound: float) -> type:
 
     class Ladder:
         def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
-                     then=(), close=0.0):
+                     then=(), close=0.0, known=-math.inf):
             built.append((given, best, bounds))
 
         def climb(self, deadline):
