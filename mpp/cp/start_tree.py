@@ -34,9 +34,9 @@ t25_s1 the least piece's bound stopped rising once every coupled start was withi
 
 STALL_PIECES = 32
 """The tree stops when this many halves in a row leave its bound where it was: where the
-pieces' relaxations stay below a bound the levels proved (t25_s2: they lifted 5810 to
-5976 NM in 70 s, the tree to 5851 in 242 s), splitting lifts nothing, and on t25_s1 the
-bound rose after 12-16 halves that closed the far ends of the windows."""
+pieces' relaxations stay at their parents' bound, the timing across UAVs is not what the
+relaxation misses; on t25_s1 the bound rose after 12-16 halves that closed the far ends
+of the windows (docs/benchmarks.md)."""
 
 OVERLAP_UNITS = 2
 """CP units the two halves of a split share: a plan's starts map to CP units within

@@ -73,18 +73,17 @@ class Certificate:
         summed objectives to the routing and route relaxations' bounds
         (`mpp.cp.columns`, its columns started from the plans found and hinted) and fly
         the routes' best choice (`route_plan`) unless a point attains the bound, lift it
-        by the fixing levels (`lift_by_fixing`) unless a point attains it, and then,
-        where the certified gap is at the ideal f1, by the tree over coupled starts
-        (`lift_by_starts`); then, for (summed, makespan) fronts, add the route
-        relaxation's statements under makespan caps (`lift_by_makespan`); until
-        ``deadline``. The levels get `FIXING_SHARE` of the time, or all of it where
-        makespan caps follow but the certified gap is at the ideal f1, which they cannot
-        lower (`_gap_at_ideal`); where it is there after the caps, the levels go on with
-        the time they left, and elsewhere the levels under the caps lift the corners the
-        caps left (`lift_capped_corner`). The caps and those levels go in rounds until a
-        round proves and finds nothing, or the certificate closes (`Search.closed`);
-        then, where the least f1 is proven, the levels under caps at the sweep's step
-        close it (`close_by_levels`)."""
+        by the tree over coupled starts (`lift_by_starts`) and then by the fixing levels
+        (`lift_by_fixing`) unless a point attains it; then, for (summed, makespan)
+        fronts, add the route relaxation's statements under makespan caps
+        (`lift_by_makespan`); until ``deadline``. The levels get `FIXING_SHARE` of the
+        time, or all of it where makespan caps follow but the certified gap is at the
+        ideal f1, which they cannot lower (`_gap_at_ideal`); where it is there after the
+        caps, the levels go on with the time they left, and elsewhere the levels under
+        the caps lift the corners the caps left (`lift_capped_corner`). The caps and
+        those levels go in rounds until a round proves and finds nothing, or the
+        certificate closes (`Search.closed`); then, where the least f1 is proven, the
+        levels under caps at the sweep's step close it (`close_by_levels`)."""
         search = self.search
         plans = [r.plan for r in search.found.values() if r.plan is not None] + list(search.hints)
         relaxations = Relaxations(self.solver.mission, plans)
@@ -98,6 +97,8 @@ class Certificate:
         summed = self.objectives[0] in SUMMED
         if summed and not _attained(search.known(), search.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
+        if summed and not _attained(search.known(), search.ideal[0]):
+            self.lift_by_starts(relaxations, deadline)
         capped = summed and self.objectives[1:] == ("makespan_h",)
         ladder = None
         if summed and not _attained(search.known(), search.ideal[0]):
@@ -108,8 +109,6 @@ class Certificate:
             ladder = self.ladder(relaxations)
             if ladder is not None:
                 self.lift_by_fixing(ladder, stop)
-        if summed and not _attained(search.known(), search.ideal[0]) and self._gap_at_ideal():
-            self.lift_by_starts(relaxations, deadline)
         rounds, first_round = capped, True
         while rounds and _left(deadline) > 0 and not self.search.closed():
             before = self._progress()
@@ -131,11 +130,12 @@ class Certificate:
 
     def lift_by_starts(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Raise the ideal f1 by the tree over the coupled tasks' starts (`StartTree`),
-        from the route relaxation over every plan, with `STARTS_SHARE` of the time left:
-        where tasks that two UAVs fly or Allen relations tie start at any time, it lifts
-        what the levels cannot (t25_s1: 5244 to 5375 NM in 5 min, the levels 5264 in
-        the same time; `docs/benchmarks.md`). It stops sooner where the least piece
-        holds every coupled start within `MIN_WIDTH_H`."""
+        from the route relaxation over every plan, with `STARTS_SHARE` of the time left,
+        before the levels (which start above it): where tasks that two UAVs fly or
+        Allen relations tie may start at any time, it lifts what the levels cannot
+        (t25_s1: 5244 to 5350 NM in 230 s, the levels to 5288 in 400 s;
+        `docs/benchmarks.md`), and where it lifts little it soon stalls
+        (`STALL_PIECES`)."""
         mission = self.solver.mission
         known = [point[0] for point in self.search.known()]
         if not coupled_tasks(mission.instance) or not known or not mission.x:
@@ -467,9 +467,12 @@ share: on the 25-task rung its levels were proven where they barred 42 % (t25_s2
 cut short, taking the makespan caps' time, where they barred 5-22 % (t25_s1, t25_s3;
 `docs/benchmarks.md`)."""
 
-STARTS_SHARE = 0.5
+STARTS_SHARE = 0.25
 """Share of the time left after the ideal point's flight that `Certificate.lift_by_starts`
-may spend; the levels get `FIXING_SHARE` of what remains."""
+may spend; the levels get `FIXING_SHARE` of what remains. With half, the tree took
+t25_s2's 242 s for 0.7 % where the levels lift 2.9 % in 70 s; with the levels first,
+they took t25_s1's 400 s to 5288 NM and left the tree 70 s, where it lifts to 5350 in
+230 s (`docs/benchmarks.md`)."""
 
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that
