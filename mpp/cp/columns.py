@@ -143,22 +143,51 @@ def route_costs(relaxation: RoutingLP, rules: RouteRules, name: str,
 
 
 def carried(columns: ColumnGeneration, routes: Iterable[Route], name: str) -> list[Route]:
-    """The ``routes`` of a wider mission's generation that ``columns``' mission still lets
-    fly in their order (every route rule, budgets included), each at its least return
-    and its cost in ``name`` there: the first columns of a narrower generation."""
+    """The first columns of a narrower generation: the ``routes`` of a wider mission's
+    that ``columns``' mission still lets fly in their order (every route rule, budgets
+    included), each at its least return and its cost in ``name`` there; of each that
+    does not, the routes without one of its tasks that do; and a sortie of each UAV
+    that flies it to each task fewer kept routes fly than it needs. Without the last
+    two, the master prices the tasks whose windows moved at its penalties, and the
+    first labellings outgrow `MAX_LABELS` (t25_s1's start tree: 31 s for the first
+    pricing of a half, 1.5 s with them; docs/benchmarks.md)."""
     kept = []
     for route in routes:
-        rules = columns.rules(route.u)
-        back = flown_back(rules, route.path)
-        legs = list(itertools.pairwise([DEPOT, *(k + 1 for k in route.path), DEPOT]))
-        if back is None or any(
-                sum(budget.legs[leg] for leg in legs) + sum(budget.tasks[k] for k in route.path)
-                > budget.most for budget in rules.budgets):
+        flown = _flown(columns, route.u, route.path, name)
+        if flown is not None:
+            kept.append(flown)
             continue
-        leg_costs, task_costs = route_costs(columns.relaxation, rules, name)
-        value = sum(leg_costs[leg] for leg in legs) + sum(task_costs[k] for k in route.path)
-        kept.append(Route(route.u, route.tasks, {name: value}, back, route.path))
+        for drop in range(len(route.path)):
+            shorter = route.path[:drop] + route.path[drop + 1:]
+            flown = _flown(columns, route.u, shorter, name) if shorter else None
+            if flown is not None:
+                kept.append(flown)
+    mission = columns.relaxation.mission
+    flying = [{r.u for r in kept if t in r.tasks} for t in range(len(mission.instance.tasks))]
+    for u in columns.flyers:
+        for k, t in enumerate(mission.nodes[u]):
+            if len(flying[t]) < mission.instance.tasks[t].uavs_required:
+                sortie = _flown(columns, u, (k,), name)
+                if sortie is not None:
+                    kept.append(sortie)
     return kept
+
+
+def _flown(columns: ColumnGeneration, u: int, path: tuple[int, ...], name: str
+           ) -> Route | None:
+    """UAV u's route through the tasks at positions ``path`` in that order under every
+    one of its rules in ``columns``' mission, budgets included, at its least return
+    and its cost in ``name``; None if it breaks a rule."""
+    rules = columns.rules(u)
+    back = flown_back(rules, path)
+    legs = list(itertools.pairwise([DEPOT, *(k + 1 for k in path), DEPOT]))
+    if back is None or any(
+            sum(budget.legs[leg] for leg in legs) + sum(budget.tasks[k] for k in path)
+            > budget.most for budget in rules.budgets):
+        return None
+    leg_costs, task_costs = route_costs(columns.relaxation, rules, name)
+    value = sum(leg_costs[leg] for leg in legs) + sum(task_costs[k] for k in path)
+    return Route(u, frozenset(rules.tasks[k] for k in path), {name: value}, back, path)
 
 
 def _enters(value: float, reduced: float) -> bool:

@@ -9,8 +9,9 @@ scheduling with temporal precedence and synchronization constraints", EJOR 191(1
 branch on time windows, splits the plans into pieces whose narrower windows hold the
 UAVs' routes closer to one timing: the least bound over the pieces not yet split bounds
 every plan. Each piece is a `MissionModel` with its starts ``start_within`` the piece
-and starts its generation from the routes of its parent's that still fly in it
-(`carried`), with calm duals: a second or two where a cold one takes 15-30 s.
+and starts its generation from its parent's routes that still fly in it, or fly less
+one task, and sorties to the tasks they leave short (`carried`), with calm duals: a
+second or two where a cold one takes 15-30 s.
 """
 
 from __future__ import annotations

@@ -10,8 +10,9 @@ import pytest
 from bruteforce import _inst, _poly, _pt, brute_force
 from random_missions import brute, small_mission
 
-from mpp.cp.columns import Relaxations, carried
+from mpp.cp.columns import ColumnGeneration, Relaxations, carried
 from mpp.cp.model import MissionModel
+from mpp.cp.relaxation import RoutingLP
 from mpp.cp.start_tree import StartTree, coupled_tasks
 from mpp.io import instance_from_dict
 from mpp.model import OBJECTIVES
@@ -102,3 +103,29 @@ def test_routes_carried_into_their_own_mission_keep_their_costs():
     for before, after in zip(priced, kept, strict=True):
         assert after.values["distance_nm"] == pytest.approx(before.values["distance_nm"])
         assert after.back <= before.back
+
+
+def test_routes_carried_into_a_narrow_window_cover_every_task_at_the_cold_bound():
+    """Where m1 must start within its first half hour, none of the parent's routes
+    through a1 flies (a1 must wait for m1): their routes without a task and the
+    sorties cover every task by as many UAVs as it needs, and the generation started
+    from them reaches a cold one's bound."""
+    instance = instance_from_dict(_sync(6.0))
+    parent = Relaxations(MissionModel(instance))
+    parent.bounds(("distance_nm",))
+    routes = parent.columns.routes
+    m1 = instance.task_index["m1"]
+    q = parent.columns.relaxation.mission.time_unit_h
+    late = {m1: (0, round(0.5 / q))}
+    narrow = MissionModel(instance, q, symmetry_breaking=False, start_within=late)
+    warm = ColumnGeneration(RoutingLP(narrow), [])
+    kept = carried(warm, routes, "distance_nm")
+    flying = {(k.u, k.path) for k in kept}
+    assert any((r.u, r.path) not in flying for r in routes if m1 in r.tasks)
+    for t, task in enumerate(instance.tasks):
+        assert len({r.u for r in kept if t in r.tasks}) >= task.uavs_required, task.id
+    warm.routes = kept
+    cold = ColumnGeneration(RoutingLP(MissionModel(instance, q, symmetry_breaking=False,
+                                                   start_within=late)), [])
+    # both stop where no column enters by more than `_enters`' 1e-6 of its cost
+    assert warm.bound("distance_nm") == pytest.approx(cold.bound("distance_nm"), rel=1e-5)
