@@ -106,10 +106,10 @@ def test_routes_carried_into_their_own_mission_keep_their_costs():
 
 
 def test_routes_carried_into_a_narrow_window_cover_every_task_at_the_cold_bound():
-    """Where m1 must start within its first half hour, none of the parent's routes
-    through a1 flies (a1 must wait for m1): their routes without a task and the
-    sorties cover every task by as many UAVs as it needs, and the generation started
-    from them reaches a cold one's bound."""
+    """Where m1 must start within its first half hour, a UAV that flies it cannot fly
+    a1 (0.5-1 h) too, so none of the parent's routes through a1, all through m1, flies:
+    their routes without a task and the sorties cover every task by as many UAVs as it
+    needs, and the generation started from them reaches a cold one's bound."""
     instance = instance_from_dict(_sync(6.0))
     parent = Relaxations(MissionModel(instance))
     parent.bounds(("distance_nm",))
@@ -121,7 +121,8 @@ def test_routes_carried_into_a_narrow_window_cover_every_task_at_the_cold_bound(
     warm = ColumnGeneration(RoutingLP(narrow), [])
     kept = carried(warm, routes, "distance_nm")
     flying = {(k.u, k.path) for k in kept}
-    assert any((r.u, r.path) not in flying for r in routes if m1 in r.tasks)
+    through_a1 = [(r.u, r.path) for r in routes if instance.task_index["a1"] in r.tasks]
+    assert through_a1 and not flying.intersection(through_a1)
     for t, task in enumerate(instance.tasks):
         assert len({r.u for r in kept if t in r.tasks}) >= task.uavs_required, task.id
     warm.routes = kept
