@@ -76,10 +76,12 @@ stage found the same plan in 7.7 s; docs/benchmarks.md)."""
 
 MIN_SETTLED = 2 / 3
 """A `Ladder` whose first level bars too few pairs is still climbed where it settles
-this share of them (`settled`): t18_s1's first level, with 30 of 88 pairs barred and
-every UAV's task sets, is proven in 2.4 s and the next (at its best plan) in 12.4 s;
-t25_s1's, with 44 of 180 barred, was not in 120 s with five UAVs' sets (about 40 %
-settled) and was in 8.3 s with nine (`docs/benchmarks.md`)."""
+this share of them (`settled`), unless it starts above a bound already known
+(``known``): t18_s1's first level, with 30 of 88 pairs barred and every UAV's task
+sets, is proven in 2.4 s and the next (at its best plan) in 12.4 s; t25_s1's, with 44 of
+180 barred, was not in 120 s with five UAVs' sets (about 40 % settled) and was in 8.3 s
+with nine. Above the start tree's bound, 2.3 % above L, its first levels settled as
+many with 34-41 pairs barred and were cut short after 133-358 s (`docs/benchmarks.md`)."""
 
 LEVEL_RATIO = 1.5
 """How much farther above the bound each level of a `Ladder` lies than the last proven
@@ -240,29 +242,29 @@ class Level(NamedTuple):
 
 
 class Ladder:
-    """The fixing levels over one generation's ``duals``: CP-SAT minimises
-    ``duals.name`` over the plans of the mission at most a level, fixed and cut by
-    `Fixing`, up to ``best``, the value of a known plan (``hint``, hinted at that level):
-    a proof there makes it the optimum. The fewer plans a level keeps, the more pairs it
-    bars, so the low levels are proven fast where L is close to the optimum, and the
-    higher ones take ever longer (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s).
-    So the first level lies `FIXING_STEP` (relative) above the duals' bound L (or above
-    ``known``, a bound already proven there, if it is higher), and each
-    level proven empty is followed by one `LEVEL_RATIO` times as far above L (or by
-    the last level, if that one would lie within `FIXING_STEP` below it); after a level cut
-    short, the next halves the way towards the last proven one, down to steps
-    of `FIXING_STEP`. `climb` solves them until a deadline, and a later call goes on
-    where the last stopped. Nothing is solved if the first level bars fewer than
-    ``min_barred`` of the (task, UAV) pairs and settles fewer than `MIN_SETTLED`:
-    there CP-SAT rarely proves a level (`docs/benchmarks.md`). With CP-unit ``bounds``
-    (a makespan cap, for the duals of a generation under it) the levels are over the
-    plans within them. Objectives ``then`` order a level's plans of the least f after
-    it (lexicographic stages, each a share of the first's time: `LATER_STAGE_EFFORT`),
-    so that a front's walk under makespan caps takes the fastest of them. With
-    ``close`` > 0 the last level lies that far (relative) below ``best`` instead of at
-    it: proven empty, it bounds f within ``close`` of the best plan, which is all a
-    front's certificate needs, and it is proven several times faster than ``best``
-    itself, where CP-SAT must also prove the plans at ``best`` optimal (`TOP_MARGIN`)."""
+    """The fixing levels over one generation's ``duals``: CP-SAT minimises ``duals.name`` over
+    the plans of the mission at most a level, fixed and cut by `Fixing`, up to ``best``, the
+    value of a known plan (``hint``, hinted at that level): a proof there makes it the
+    optimum. The fewer plans a level keeps, the more pairs it bars, so the low levels are
+    proven fast where L is close to the optimum, and the higher ones take ever longer
+    (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s). So the first level lies
+    `FIXING_STEP` (relative) above the duals' bound L (or above ``known``, a bound already
+    proven there, if it is higher), and each level proven empty is followed by one
+    `LEVEL_RATIO` times as far above L (or by the last level, if that one would lie within
+    `FIXING_STEP` below it); after a level cut short, the next halves the way towards the
+    last proven one, down to steps of `FIXING_STEP`. `climb` solves them until a deadline,
+    and a later call goes on where the last stopped. Nothing is solved if the first level
+    bars fewer than ``min_barred`` of the (task, UAV) pairs and settles fewer than
+    `MIN_SETTLED`, or lies above ``known``: there CP-SAT rarely proves a level
+    (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan cap, for the duals of a
+    generation under it) the levels are over the plans within them. Objectives ``then``
+    order a level's plans of the least f after it (lexicographic stages, each a share of the
+    first's time: `LATER_STAGE_EFFORT`), so that a front's walk under makespan caps takes
+    the fastest of them. With ``close`` > 0 the last level lies that far (relative) below
+    ``best`` instead of at it: proven empty, it bounds f within ``close`` of the best plan,
+    which is all a front's certificate needs, and it is proven several times faster than
+    ``best`` itself, where CP-SAT must also prove the plans at ``best`` optimal
+    (`TOP_MARGIN`)."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
@@ -327,7 +329,7 @@ class Ladder:
                 self.bounded |= set(unbounded)  # the sets listed stay: their bars did not change
                 fixing = fix(mission, self.duals, self.through, most, self.columns, fixing.sets)
             if self.proven == self.known and len(fixing.barred) < self.min_barred * pairs and (
-                    settled(mission, fixing) < MIN_SETTLED * pairs):
+                    self.known > 0 or settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True
                 return
             result = self.solver.solve(

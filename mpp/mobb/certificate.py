@@ -461,11 +461,12 @@ but nothing gained by the smaller step anytime). It leaves corners this far
 from their points: the certificate closes through `Certificate.close_by_levels`, whose caps lie at
 the sweep's step (`Certificate.cap_under`)."""
 
-FIXING_MIN_BARRED = 1 / 3
+FIXING_MIN_BARRED = 0.4
 """`Certificate.lift_by_fixing` solves no level if the first bars fewer pairs than this
-share: on the 25-task rung its levels were proven where they barred 42 % (t25_s2) and
-cut short, taking the makespan caps' time, where they barred 5-22 % (t25_s1, t25_s3;
-`docs/benchmarks.md`)."""
+share: on the 25-task rung its first levels were proven where they barred 41-56 %
+(t25_s2, in 1.2-1.6 s; t25_s1 from L, 48 %) and cut short, taking the time of what
+follows, where they barred 5-37 % (t25_s1, t25_s3; above the start tree's bound 19-23 %
+and 34-37 %, cut short after 133-358 s; `docs/benchmarks.md`)."""
 
 STARTS_SHARE = 0.25
 """Share of the time left after the ideal point's flight that `Certificate.lift_by_starts`

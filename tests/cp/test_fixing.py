@@ -208,10 +208,11 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     them. Where it must settle more than every pair (`MIN_SETTLED` above 1), it solves a
     first level exactly where the pairs' bounds, all of them, bar at least that share
     there, at every share; where it settles every pair (here each UAV's task sets are
-    listed), always; and a bound it gives up on is one the pairs' bounds need not give
-    (`through_bounds` stops starting solves, and every bound it gave is the full run's)."""
+    listed), always, but not above a bound already known; and a bound it gives up on is
+    one the pairs' bounds need not give (`through_bounds` stops starting solves, and
+    every bound it gave is the full run's)."""
     import mpp.cp.fixing
-    from mpp.cp.fixing import FIXING_STEP, fix, settled
+    from mpp.cp.fixing import FIXING_STEP, Ladder, fix, settled
 
     found, solver, relaxations, duals = _distance_duals(seed)
     name = "distance_nm"
@@ -231,6 +232,9 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     fixing = fix(solver.mission, duals, through, level, relaxations.columns)
     assert settled(solver.mission, fixing) == len(solver.mission.x)
     assert list(levels(solver, relaxations.columns, duals, best, min_barred=1.0))
+    above = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0,
+                   known=duals.bound + 1e-3 * abs(duals.bound))
+    assert list(above.climb()) == [] and above.over  # settling is not enough above known
     some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
     assert 0 < len(some) < len(through)
     assert all(some[pair] == through[pair] for pair in some)
