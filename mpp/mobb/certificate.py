@@ -73,7 +73,8 @@ class Certificate:
         summed objectives to the routing and route relaxations' bounds
         (`mpp.cp.columns`, its columns started from the plans found and hinted) and fly
         the routes' best choice (`route_plan`) unless a point attains the bound, lift it
-        by the tree over coupled starts (`lift_by_starts`) and then by the fixing levels
+        by the tree over coupled starts (`lift_by_starts`, where the least f1 lies
+        `STARTS_MIN_EXCESS` or more above the ideal f1) and then by the fixing levels
         (`lift_by_fixing`) unless a point attains it; then, for (summed, makespan)
         fronts, add the route relaxation's statements under makespan caps
         (`lift_by_makespan`); until ``deadline``. The levels get `FIXING_SHARE` of the
@@ -97,7 +98,7 @@ class Certificate:
         summed = self.objectives[0] in SUMMED
         if summed and not _attained(search.known(), search.ideal[0]):
             self.fly_routes(relaxations, {}, deadline)
-        if summed and not _attained(search.known(), search.ideal[0]):
+        if summed and first_excess(search.known(), search.ideal[0]) >= STARTS_MIN_EXCESS:
             self.lift_by_starts(relaxations, deadline)
         capped = summed and self.objectives[1:] == ("makespan_h",)
         ladder = None
@@ -474,6 +475,14 @@ may spend; the levels get `FIXING_SHARE` of what remains. With half, the tree to
 t25_s2's 242 s for 0.7 % where the levels lift 2.9 % in 70 s; with the levels first,
 they took t25_s1's 400 s to 5288 NM and left the tree 70 s, where it lifts to 5350 in
 230 s (`docs/benchmarks.md`)."""
+
+STARTS_MIN_EXCESS = 0.01
+"""`Certificate.lift_by_starts` runs only where the least f1 known lies this far
+(relative) above the ideal f1: closer, the levels' steps of `FIXING_STEP` close it in
+seconds, where the tree's halves take seconds each and lift by the percent that the
+timing across UAVs is worth (t18_s1, 0.50 % above: 24 halves in 22 s lifted nothing,
+then two levels proved its least f1 in 15 s; t18_s3, 6.4 % above: 3655 to 3702 NM in
+23 s; `docs/benchmarks.md`)."""
 
 FIXING_SHARE = 0.5
 """Share of the relaxations' time left after the ideal point's flight that

@@ -370,6 +370,49 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
         assert len(climbs) == 1 and climbs[0] < deadline and capped == [deadline]
 
 
+def test_the_start_tree_runs_only_where_the_least_f1_is_far_above_the_ideal(monkeypatch):
+    """`Certificate.relax` runs the tree over coupled starts exactly where the least f1
+    known lies `STARTS_MIN_EXCESS` or more above the ideal f1 after the relaxations:
+    with the threshold at half that excess it runs, at twice it not. The tree and the
+    ladder are recording stand-ins; the mission's relaxation stays below its optimum."""
+    import random
+    import time
+
+    from random_missions import brute, small_mission
+
+    from mpp.mobb.region import first_excess
+
+    _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
+    found = brute(instance, decision_sets)
+
+    class Ladder:
+        over = True
+
+        def __init__(self, *args, **kwargs):
+            pass
+
+        def climb(self, deadline):
+            return iter(())
+
+    monkeypatch.setattr(certificate, "Ladder", Ladder)
+    excesses = []
+    monkeypatch.setattr(certificate.Certificate, "lift_by_starts", lambda self, r, d: (
+        excesses.append(first_excess(self.search.known(), self.search.ideal[0]))))
+
+    def runs(threshold: float) -> bool:
+        monkeypatch.setattr(certificate, "STARTS_MIN_EXCESS", threshold)
+        search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
+                                hints=[found.plans["makespan_h"]])
+        before = len(excesses)
+        certificate.Certificate(search).relax(time.monotonic() + 60.0)
+        return len(excesses) > before
+
+    assert runs(0.0)
+    excess = excesses[0]
+    assert excess > 0
+    assert runs(excess / 2) and not runs(2 * excess)
+
+
 @pytest.mark.parametrize("ideal, stated", [(0.95, 0.97), (0.97, 0.9)])
 def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
         ideal, stated, monkeypatch):
