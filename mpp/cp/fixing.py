@@ -338,12 +338,12 @@ class Ladder:
                 hint=self.hint if most >= self.best else None, complete_hint=most >= self.best,
                 workers=self.workers, time_limit=None if deadline is None else max(0.01, left()))
             # a plan above the level is above its bound too: the bound holds for every
-            # plan, as L does (a level cut short at once may prove less)
+            # plan, as L and ``known`` do (a level cut short at once may prove less)
             if result.status == Status.INFEASIBLE:
                 bound = most
             else:
-                bound = max(self.duals.bound, min(most, -math.inf if result.bound is None
-                                                  else result.bound))
+                bound = max(self.level(self.known), min(most, -math.inf if result.bound is None
+                                                        else result.bound))
             yield Level(most, bound, result, len(fixing.barred), time.monotonic() - began)
             began = time.monotonic()
             if result.status == Status.INFEASIBLE:

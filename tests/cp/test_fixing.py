@@ -340,7 +340,8 @@ def test_a_level_just_below_the_best_plan_is_skipped_for_it(monkeypatch):
 def test_a_ladder_starts_above_a_bound_already_known(monkeypatch):
     """With a bound 1 % above L known (the start tree's), the first level lies
     `FIXING_STEP` above it and the next `LEVEL_RATIO` times as far above L as that one;
-    with a known bound at the best plan, no level is solved."""
+    with a known bound at the best plan, no level is solved; a level cut short states
+    the known bound, not L."""
     from mpp.cp.fixing import FIXING_STEP, LEVEL_RATIO, Ladder
 
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
@@ -355,6 +356,10 @@ def test_a_ladder_starts_above_a_bound_already_known(monkeypatch):
     assert climbed[:2] == pytest.approx([first, LEVEL_RATIO * first])
     ladder = Ladder(solver, relaxations.columns, duals, best, known=best)
     assert ladder.over and list(ladder.climb()) == []
+    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+        Status.UNKNOWN, (name,), None, None, None, None, None, 0.0))
+    cut, = Ladder(solver, relaxations.columns, duals, best, known=known).climb()
+    assert cut.bound == pytest.approx(known)  # cut short at once, it still states known
 
 
 def test_a_front_ladder_ends_its_margin_below_the_best_plan(monkeypatch):
