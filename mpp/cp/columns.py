@@ -151,43 +151,49 @@ def carried(columns: ColumnGeneration, routes: Iterable[Route], name: str) -> li
     two, the master prices the tasks whose windows moved at its penalties, and the
     first labellings outgrow `MAX_LABELS` (t25_s1's start tree: 31 s for the first
     pricing of a half, 1.5 s with them; docs/benchmarks.md)."""
+    costs: dict[int, tuple[dict[tuple[int, int], float], list[float]]] = {}
+
+    def flown(u: int, path: tuple[int, ...]) -> Route | None:
+        if u not in costs:  # once a UAV: its legs' and tasks' costs in ``name``
+            costs[u] = route_costs(columns.relaxation, columns.rules(u), name)
+        return _flown(columns.rules(u), costs[u], path, name)
+
     kept = []
     for route in routes:
-        flown = _flown(columns, route.u, route.path, name)
-        if flown is not None:
-            kept.append(flown)
+        whole = flown(route.u, route.path)
+        if whole is not None:
+            kept.append(whole)
             continue
         for drop in range(len(route.path)):
             shorter = route.path[:drop] + route.path[drop + 1:]
-            flown = _flown(columns, route.u, shorter, name) if shorter else None
-            if flown is not None:
-                kept.append(flown)
+            part = flown(route.u, shorter) if shorter else None
+            if part is not None:
+                kept.append(part)
     mission = columns.relaxation.mission
     flying = [{r.u for r in kept if t in r.tasks} for t in range(len(mission.instance.tasks))]
     for u in columns.flyers:
         for k, t in enumerate(mission.nodes[u]):
             if len(flying[t]) < mission.instance.tasks[t].uavs_required:
-                sortie = _flown(columns, u, (k,), name)
+                sortie = flown(u, (k,))
                 if sortie is not None:
                     kept.append(sortie)
     return kept
 
 
-def _flown(columns: ColumnGeneration, u: int, path: tuple[int, ...], name: str
-           ) -> Route | None:
-    """UAV u's route through the tasks at positions ``path`` in that order under every
-    one of its rules in ``columns``' mission, budgets included, at its least return
-    and its cost in ``name``; None if it breaks a rule."""
-    rules = columns.rules(u)
+def _flown(rules: RouteRules, costs: tuple[dict[tuple[int, int], float], list[float]],
+           path: tuple[int, ...], name: str) -> Route | None:
+    """The route through the tasks at positions ``path`` in that order under every one of
+    ``rules``, budgets included, at its least return and its cost in ``name`` (``costs``:
+    `route_costs`' legs and tasks); None if it breaks a rule."""
     back = flown_back(rules, path)
     legs = list(itertools.pairwise([DEPOT, *(k + 1 for k in path), DEPOT]))
     if back is None or any(
             sum(budget.legs[leg] for leg in legs) + sum(budget.tasks[k] for k in path)
             > budget.most for budget in rules.budgets):
         return None
-    leg_costs, task_costs = route_costs(columns.relaxation, rules, name)
+    leg_costs, task_costs = costs
     value = sum(leg_costs[leg] for leg in legs) + sum(task_costs[k] for k in path)
-    return Route(u, frozenset(rules.tasks[k] for k in path), {name: value}, back, path)
+    return Route(rules.u, frozenset(rules.tasks[k] for k in path), {name: value}, back, path)
 
 
 def _enters(value: float, reduced: float) -> bool:

@@ -134,7 +134,7 @@ class Certificate:
         from the route relaxation over every plan, with `STARTS_SHARE` of the time left,
         before the levels (which start above it): where tasks that two UAVs fly or
         Allen relations tie may start at any time, it lifts what the levels cannot
-        (t25_s1: 5244 to 5350 NM in 230 s, the levels to 5288 in 400 s;
+        (t25_s1: 5244 to 5350 NM in 117 s, the levels to 5288 in 400 s;
         `docs/benchmarks.md`), and where it lifts little it soon stalls
         (`STALL_PIECES`)."""
         mission = self.solver.mission
