@@ -26,6 +26,13 @@ MAX_CHOICES = 30
 CORE_SECONDS = 2.0
 """CP-SAT's time (one worker) to find the infeasible core of a choice."""
 
+FLIGHT_STAGE_EFFORT = 0.25
+"""A flight's later lexicographic stages may each take this share of the time its first
+took (at least `mpp.cp.solve.MIN_STAGE_SECONDS`): with the routes fixed, CP-SAT finds the
+fastest timing long before it proves it (t18_s2's shortest choice: distance proven in
+0.3 s, then the makespan stage unproven after 30 s at 14.80 h; capped, 1.4 s in all
+for 14.30 h; docs/benchmarks.md)."""
+
 PLAN_SECONDS = 10.0
 """The most time a caller spends on one `route_plan` (`mpp.mobb.certificate` for a front's
 points, `mpp.cp.solve.optimize` for its plan before the fixing levels)."""
@@ -54,8 +61,8 @@ def route_plan(solver: Solver, columns: ColumnGeneration, objectives: Sequence[s
                ) -> Result | None:
     """The lexicographic best plan for ``objectives`` under CP ``bounds`` whose UAVs
     fly the tasks of the cheapest choice of ``columns``' routes in ``objectives[0]``
-    (back by the makespan bound, if any) that some plan can fly; None if none is found
-    by ``deadline``."""
+    (back by the makespan bound, if any) that some plan can fly, its later stages
+    capped by `FLIGHT_STAGE_EFFORT`; None if none is found by ``deadline``."""
     mm = solver.mission
     makespan = bounds["makespan_h"] * mm.unit["makespan_h"] if "makespan_h" in bounds else None
     uavs = sorted({u for _, u in mm.x})
@@ -73,6 +80,7 @@ def route_plan(solver: Solver, columns: ColumnGeneration, objectives: Sequence[s
         choice = {moves.get(u, u): tasks for u, tasks in cover.items()}
         choice = {u: choice.get(u, frozenset()) for u in uavs}
         result = solver.solve(objectives, bounds, workers=workers, restriction=Flies(choice),
+                              stage_effort=FLIGHT_STAGE_EFFORT,
                               time_limit=max(0.01, deadline - time.monotonic()))
         if result.plan is not None:
             return result

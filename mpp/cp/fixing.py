@@ -76,12 +76,21 @@ stage found the same plan in 7.7 s; docs/benchmarks.md)."""
 
 MIN_SETTLED = 2 / 3
 """A `Ladder` whose first level bars too few pairs is still climbed where it settles
-this share of them (`settled`), unless it starts above a bound already known
-(``known``): t18_s1's first level, with 30 of 88 pairs barred and every UAV's task
-sets, is proven in 2.4 s and the next (at its best plan) in 12.4 s; t25_s1's, with 44 of
-180 barred, was not in 120 s with five UAVs' sets (about 40 % settled) and was in 8.3 s
-with nine. Above the start tree's bound, 2.3 % above L, its first levels settled as
-many with 34-41 pairs barred and were cut short after 133-358 s (`docs/benchmarks.md`)."""
+this share of them (`settled`), unless that level lies more than `SETTLED_REACH` above
+L: t18_s1's first level, with 30 of 88 pairs barred and every UAV's task sets, is
+proven in 2.4 s and the next (at its best plan) in 12.4 s; t25_s1's, with 44 of 180
+barred, was not in 120 s with five UAVs' sets (about 40 % settled) and was in 8.3 s
+with nine (`docs/benchmarks.md`)."""
+
+SETTLED_REACH = 0.008
+"""How far above L (relative) a `Ladder`'s first level may lie for settling pairs
+(`MIN_SETTLED`) to count. Above the start tree's bound t25_s1's first levels, 2.3-2.5 %
+above L, settled two thirds with 34-41 of 180 pairs barred and were cut short after
+133-358 s, and t25_s3's, 0.98 % above L with 65 of 174 barred, after 172 s; under a
+makespan cap of t18_s1, 0.62 % above L (the ideal distance known 0.37 % above it), one
+that settled every pair with 33-41 of 88 barred was proven in 2.8 s, and where settling
+did not count above a known bound the certificate skipped that ladder and left its last
+20 s unused (`docs/benchmarks.md`)."""
 
 LEVEL_RATIO = 1.5
 """How much farther above the bound each level of a `Ladder` lies than the last proven
@@ -254,10 +263,10 @@ class Ladder:
     `FIXING_STEP` below it); after a level cut short, the next halves the way towards the
     last proven one, down to steps of `FIXING_STEP`. `climb` solves them until a deadline,
     and a later call goes on where the last stopped. Nothing is solved if the first level
-    bars fewer than ``min_barred`` of the (task, UAV) pairs and settles fewer than
-    `MIN_SETTLED`, or lies above ``known``: there CP-SAT rarely proves a level
-    (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan cap, for the duals of a
-    generation under it) the levels are over the plans within them. Objectives ``then``
+    bars fewer than ``min_barred`` of the (task, UAV) pairs and either settles fewer than
+    `MIN_SETTLED` or lies more than `SETTLED_REACH` above L: there CP-SAT rarely proves a
+    level (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan cap, for the duals of
+    a generation under it) the levels are over the plans within them. Objectives ``then``
     order a level's plans of the least f after it (lexicographic stages, each a share of the
     first's time: `LATER_STAGE_EFFORT`), so that a front's walk under makespan caps takes
     the fastest of them. With ``close`` > 0 the last level lies that far (relative) below
@@ -329,7 +338,8 @@ class Ladder:
                 self.bounded |= set(unbounded)  # the sets listed stay: their bars did not change
                 fixing = fix(mission, self.duals, self.through, most, self.columns, fixing.sets)
             if self.proven == self.known and len(fixing.barred) < self.min_barred * pairs and (
-                    self.known > 0 or settled(mission, fixing) < MIN_SETTLED * pairs):
+                    self.step > SETTLED_REACH
+                    or settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True
                 return
             result = self.solver.solve(

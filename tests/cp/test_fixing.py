@@ -208,11 +208,12 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     them. Where it must settle more than every pair (`MIN_SETTLED` above 1), it solves a
     first level exactly where the pairs' bounds, all of them, bar at least that share
     there, at every share; where it settles every pair (here each UAV's task sets are
-    listed), always, but not above a bound already known; and a bound it gives up on is
+    listed), always, but not where a bound already known puts it more than
+    `SETTLED_REACH` above L; and a bound it gives up on is
     one the pairs' bounds need not give (`through_bounds` stops starting solves, and
     every bound it gave is the full run's)."""
     import mpp.cp.fixing
-    from mpp.cp.fixing import FIXING_STEP, Ladder, fix, settled
+    from mpp.cp.fixing import FIXING_STEP, SETTLED_REACH, Ladder, fix, settled
 
     found, solver, relaxations, duals = _distance_duals(seed)
     name = "distance_nm"
@@ -232,9 +233,12 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     fixing = fix(solver.mission, duals, through, level, relaxations.columns)
     assert settled(solver.mission, fixing) == len(solver.mission.x)
     assert list(levels(solver, relaxations.columns, duals, best, min_barred=1.0))
-    above = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0,
-                   known=duals.bound + 1e-3 * abs(duals.bound))
-    assert list(above.climb()) == [] and above.over  # settling is not enough above known
+    near = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0,
+                  known=duals.bound + 1e-3 * abs(duals.bound))
+    assert list(near.climb())  # a first level near L: settling is enough
+    far = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0,
+                 known=duals.bound + (SETTLED_REACH - FIXING_STEP + 1e-3) * abs(duals.bound))
+    assert list(far.climb()) == [] and far.over  # far above L it is not
     some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
     assert 0 < len(some) < len(through)
     assert all(some[pair] == through[pair] for pair in some)
