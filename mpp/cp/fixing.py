@@ -342,11 +342,7 @@ class Ladder:
                     or settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True
                 return
-            result = self.solver.solve(
-                self.objectives, self.bounds, restriction=fixing,
-                stage_effort=LATER_STAGE_EFFORT if len(self.objectives) > 1 else None,
-                hint=self.hint if most >= self.best else None, complete_hint=most >= self.best,
-                workers=self.workers, time_limit=None if deadline is None else max(0.01, left()))
+            result = self._solve(fixing, most, deadline)
             # a plan above the level is above its bound too: the bound holds for every
             # plan, as L and ``known`` do (a level cut short at once may prove less)
             if result.status == Status.INFEASIBLE:
@@ -373,6 +369,27 @@ class Ladder:
                 self.over = True
             if result.status != Status.INFEASIBLE or left() < LEVEL_GROWTH * result.seconds:
                 return
+
+
+    def _solve(self, fixing: Fixing, most: float, deadline: float | None) -> Result:
+        """CP-SAT over the plans of the level ``most`` kept by ``fixing``: below the best
+        plan, first whether there is one at all (`Solver.has_plan`, faster where there
+        is none, as at most levels); where there is, the least f and the ``then``
+        objectives after it."""
+        def limit() -> float | None:
+            return None if deadline is None else max(0.01, deadline - time.monotonic())
+
+        began = time.monotonic()
+        below = most < self.best
+        if below and self.solver.has_plan(self.bounds, restriction=fixing, time_limit=limit(),
+                                          workers=self.workers) is False:
+            return Result(Status.INFEASIBLE, self.objectives, None, None, None, None, None,
+                          time.monotonic() - began)
+        return self.solver.solve(
+            self.objectives, self.bounds, restriction=fixing,
+            stage_effort=LATER_STAGE_EFFORT if len(self.objectives) > 1 else None,
+            hint=None if below else self.hint, complete_hint=not below,
+            workers=self.workers, time_limit=limit())
 
 
 def levels(solver: Solver, columns: ColumnGeneration, duals: Duals, best: float,

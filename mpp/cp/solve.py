@@ -177,11 +177,7 @@ class Solver:
             if name not in OBJECTIVES:
                 raise MppError(f"unknown objective {name!r} (known: {', '.join(OBJECTIVES)})")
         mm = self.mission
-        model = mm.model.clone()
-        for name, limit in (bounds or {}).items():
-            model.add(mm.objective[name] <= limit)
-        if restriction is not None:
-            restriction.apply(mm, model)
+        model = self._restricted(bounds, restriction)
         if hint is not None:
             decisions = self._add_hint(model, hint)
             if complete_hint:
@@ -237,11 +233,44 @@ class Solver:
         # proven, f1's bound follows from the plan: CP-SAT's stopped anywhere within the
         # gap, with the threads' timing, and would change the front file from run to run
         margin = slack + gap_limit(mm, first) if proven else None
+        seconds = self._timed(began, time_limit)
+        return replace(self._result(objective, status, values, bound_units, solution,
+                                    seconds, margin), proven_stages=proven)
+
+    def has_plan(self, bounds: Mapping[str, int] | None = None, *,
+                 restriction: Restriction | None = None, time_limit: float | None = None,
+                 workers: int | None = None) -> bool | None:
+        """Whether some plan keeps CP-unit ``bounds`` and ``restriction``; None if CP-SAT
+        does not decide it within ``time_limit``. Nothing is minimised: CP-SAT proved
+        t18_s1's fixing levels empty 1.1-2.6 times as fast so as by minimising over them
+        (`docs/benchmarks.md`)."""
+        began = time.perf_counter()
+        solver = cp_model.CpSolver()
+        configure(solver, workers, time_limit)
+        status = solver.solve(self._restricted(bounds, restriction))
+        self._timed(began, time_limit)
+        if status == cp_model.INFEASIBLE:
+            return False
+        return True if status in (cp_model.OPTIMAL, cp_model.FEASIBLE) else None
+
+    def _restricted(self, bounds: Mapping[str, int] | None,
+                    restriction: Restriction | None) -> cp_model.CpModel:
+        """A clone of the mission's model under CP-unit ``bounds`` and ``restriction``."""
+        mm = self.mission
+        model = mm.model.clone()
+        for name, limit in (bounds or {}).items():
+            model.add(mm.objective[name] <= limit)
+        if restriction is not None:
+            restriction.apply(mm, model)
+        return model
+
+    def _timed(self, began: float, time_limit: float | None) -> float:
+        """Seconds since ``began`` (`time.perf_counter`), kept in `overrun` past
+        ``time_limit``."""
         seconds = time.perf_counter() - began
         if time_limit is not None:
             self.overrun = max(self.overrun, seconds - time_limit)
-        return replace(self._result(objective, status, values, bound_units, solution,
-                                    seconds, margin), proven_stages=proven)
+        return seconds
 
     def _result(self, objective, status, values, bound_units, plan, seconds,
                 margin: int | None = None) -> Result:

@@ -43,6 +43,13 @@ def _distance_duals(seed: str):
     return found, solver, relaxations, relaxations.columns.duals["distance_nm", None]
 
 
+def _stub_cp(monkeypatch, solver: Solver, solve) -> None:
+    """CP-SAT's part of a ladder's levels replaced by ``solve``: `Solver.has_plan`
+    leaves every level undecided, so ``solve`` decides each."""
+    monkeypatch.setattr(solver, "solve", solve)
+    monkeypatch.setattr(solver, "has_plan", lambda *args, **kwargs: None)
+
+
 def _plans(instance, decision_sets, name):
     """For each decision set, its plan timed by LP for the least ``name``, if feasible."""
     for decision in decision_sets:
@@ -194,7 +201,7 @@ def test_a_level_cut_short_before_any_bound_still_reports_the_relaxations(monkey
     proves what the duals do, L, and is the last: its bound is L, not minus infinity."""
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
     name = "distance_nm"
-    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+    _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
         Status.UNKNOWN, (name,), None, None, None, None, None, 0.0))
     reached = list(levels(solver, relaxations.columns, duals, found.optima[name] * 2))
     assert len(reached) == 1 and reached[0].bound == duals.bound
@@ -278,7 +285,7 @@ def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved,
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
     name = "distance_nm"
     best = duals.bound * 1.1
-    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+    _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
         Status.INFEASIBLE, (name,), None, None, None, None, None, seconds))
     reached = list(levels(solver, relaxations.columns, duals, best,
                           deadline=time.monotonic() + 600.0))
@@ -305,7 +312,7 @@ def test_a_ladder_cut_short_goes_on_halfway_to_the_last_level_proven(monkeypatch
         status = Status.INFEASIBLE if restriction.most <= empty_up_to else Status.UNKNOWN
         return Result(status, (name,), None, None, None, None, None, 1.0)
 
-    monkeypatch.setattr(solver, "solve", solve)
+    _stub_cp(monkeypatch, solver, solve)
     ladder = Ladder(solver, relaxations.columns, duals, duals.bound * 1.1)
 
     def steps(levels):
@@ -333,7 +340,7 @@ def test_a_level_just_below_the_best_plan_is_skipped_for_it(monkeypatch):
     name = "distance_nm"
     geometric = [FIXING_STEP * LEVEL_RATIO ** k for k in range(5)]
     top = geometric[-1] + 0.001
-    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+    _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
         Status.INFEASIBLE, (name,), None, None, None, None, None, 1.0))
     ladder = Ladder(solver, relaxations.columns, duals, duals.bound * (1 + top))
     climbed = [level.most / duals.bound - 1 for level in ladder.climb()]
@@ -350,7 +357,7 @@ def test_a_ladder_starts_above_a_bound_already_known(monkeypatch):
 
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
     name = "distance_nm"
-    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+    _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
         Status.INFEASIBLE, (name,), None, None, None, None, None, 1.0))
     best = duals.bound * 1.1
     known = duals.bound * 1.01
@@ -360,7 +367,7 @@ def test_a_ladder_starts_above_a_bound_already_known(monkeypatch):
     assert climbed[:2] == pytest.approx([first, LEVEL_RATIO * first])
     ladder = Ladder(solver, relaxations.columns, duals, best, known=best)
     assert ladder.over and list(ladder.climb()) == []
-    monkeypatch.setattr(solver, "solve", lambda *args, **kwargs: Result(
+    _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
         Status.UNKNOWN, (name,), None, None, None, None, None, 0.0))
     cut, = Ladder(solver, relaxations.columns, duals, best, known=known).climb()
     assert cut.bound == pytest.approx(known)  # cut short at once, it still states known
@@ -383,7 +390,7 @@ def test_a_front_ladder_ends_its_margin_below_the_best_plan(monkeypatch):
         hints.append(hint)
         return Result(Status.INFEASIBLE, (name,), None, None, None, None, None, 1.0)
 
-    monkeypatch.setattr(solver, "solve", solve)
+    _stub_cp(monkeypatch, solver, solve)
     ladder = Ladder(solver, relaxations.columns, duals, best, hint=found.plans[name],
                     close=TOP_MARGIN)
     climbed = list(ladder.climb())
@@ -433,3 +440,42 @@ def test_optimize_flies_the_relaxations_routes_before_the_levels(monkeypatch):
     assert result.plan is not None and evaluate(instance, result.plan).feasible
     assert found.optima[name] * (1 - 1e-9) <= result.value < hinted
     assert result.status == Status.FEASIBLE and result.bound <= result.value
+
+
+@pytest.mark.parametrize("seed", SEEDS[:5])
+def test_has_plan_matches_the_brute_force(seed):
+    """`Solver.has_plan` under a bound on distance: no plan just below the brute force's
+    least distance (0.1 % below), a plan at it (plus the model's resolution)."""
+    instance, _, found = _feasible_mission(seed)
+    solver = Solver(instance)
+    mm = solver.mission
+    least = found.optima["distance_nm"]
+    below = {"distance_nm": mm.to_units("distance_nm", least * (1 - 1e-3))}
+    at = {"distance_nm": mm.to_units("distance_nm", least) + mm.resolution_units("distance_nm")}
+    assert solver.has_plan(below, workers=1) is False
+    assert solver.has_plan(at, workers=1) is True
+
+
+def test_a_level_proven_empty_by_has_plan_is_not_minimised(monkeypatch):
+    """Below the best plan a level asks `Solver.has_plan` first: where it proves the level
+    empty the level is infeasible without a minimisation; where it finds a plan, the
+    minimisation follows."""
+    from mpp.cp.fixing import Ladder
+
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    name = "distance_nm"
+    minimised = []
+
+    def solve(*args, **kwargs):
+        minimised.append(kwargs["restriction"].most)
+        return Result(Status.FEASIBLE, (name,), None, None, None, None, None, 1.0)
+
+    monkeypatch.setattr(solver, "solve", solve)
+    monkeypatch.setattr(solver, "has_plan", lambda *args, **kwargs: False)
+    best = duals.bound * 1.1
+    empty = list(Ladder(solver, relaxations.columns, duals, best, close=1e-4).climb())
+    assert empty and all(level.result.status == Status.INFEASIBLE for level in empty)
+    assert minimised == []
+    monkeypatch.setattr(solver, "has_plan", lambda *args, **kwargs: True)
+    first, = Ladder(solver, relaxations.columns, duals, best, close=1e-4).climb()
+    assert first.result.status == Status.FEASIBLE and minimised == [first.most]
