@@ -59,6 +59,9 @@ class Certificate:
     """The caps whose fixing levels have climbed (`climb_under`)."""
     capped_seconds: float = 0.0
     """How long the last generation under a makespan cap took."""
+    tree: StartTree | None = None
+    """The tree over the coupled starts (`lift_by_starts`), if it ran: it goes on where
+    the rest leaves time (`relax`)."""
 
     @property
     def objectives(self) -> tuple[str, ...]:
@@ -84,7 +87,10 @@ class Certificate:
         the caps lift the corners the caps left (`lift_capped_corner`). The caps and
         those levels go in rounds until a round proves and finds nothing, or the
         certificate closes (`Search.closed`); then, where the least f1 is proven, the
-        levels under caps at the sweep's step close it (`close_by_levels`)."""
+        levels under caps at the sweep's step close it (`close_by_levels`); and where
+        time is left and the certified gap is at the ideal f1, the tree goes on from
+        where it stopped (t25_s1: the levels skipped, the caps done after 4.6 of its
+        10 minutes)."""
         search = self.search
         plans = [r.plan for r in search.found.values() if r.plan is not None] + list(search.hints)
         relaxations = Relaxations(self.solver.mission, plans)
@@ -128,6 +134,8 @@ class Certificate:
             rounds = self._progress() != before
         if capped and _attained(self.search.known(), self.search.ideal[0]):
             self.close_by_levels(relaxations, deadline)
+        if self.tree is not None and _left(deadline) > 0 and self._gap_at_ideal():
+            self._lift_tree(deadline)  # the time the rest left, where the tree lifts the gap
 
     def lift_by_starts(self, relaxations: Relaxations, deadline: float | None) -> None:
         """Raise the ideal f1 by the tree over the coupled tasks' starts (`StartTree`),
@@ -141,13 +149,21 @@ class Certificate:
         known = [point[0] for point in self.search.known()]
         if not coupled_tasks(mission.instance) or not known or not mission.x:
             return
-        began = time.monotonic()
-        stop = None if deadline is None else began + STARTS_SHARE * _left(deadline)
-        tree = StartTree(mission, relaxations.columns, self.objectives[0],
-                         self.search.ideal[0])
-        lifted = tree.lift(min(known), stop)
-        log.info("starts: %s >= %.6g over every plan (%d pieces, %.1f s)", self.objectives[0],
-                 lifted, tree.pieces, time.monotonic() - began)
+        self.tree = StartTree(mission, relaxations.columns, self.objectives[0],
+                              self.search.ideal[0])
+        self._lift_tree(None if deadline is None
+                        else time.monotonic() + STARTS_SHARE * _left(deadline))
+
+    def _lift_tree(self, deadline: float | None) -> None:
+        """Raise the ideal f1 by `tree`'s halves until ``deadline``, from where it
+        stopped."""
+        began, pieces = time.monotonic(), self.tree.pieces
+        known = min(point[0] for point in self.search.known())
+        lifted = self.tree.lift(known, deadline)
+        if self.tree.pieces > pieces:  # none where it had stalled or ended
+            log.info("starts: %s >= %.6g over every plan (%d pieces, %.1f s)",
+                     self.objectives[0], lifted, self.tree.pieces - pieces,
+                     time.monotonic() - began)
         self.search.ideal[0] = max(self.search.ideal[0], lifted)
 
     def _progress(self) -> tuple:

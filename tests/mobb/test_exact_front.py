@@ -649,3 +649,53 @@ def test_closing_by_levels_walks_the_front_to_its_end(monkeypatch):
     assert not any(beats(b, p) for b in plans for p in closed)  # MODEL.md's second claim
     assert len(cert.caps_laddered) >= 2
     assert closing(False).search.closed_front() is None
+
+
+@pytest.mark.parametrize("at_ideal", [True, False])
+def test_the_start_tree_goes_on_with_the_time_left_where_the_gap_is_at_the_ideal(
+        monkeypatch, at_ideal):
+    """After the levels and the caps, `Certificate.relax` gives the tree over coupled
+    starts the time left, from where it stopped, exactly where the certified gap is at
+    the ideal f1 (which only it and the levels lift), and keeps the bound it reaches.
+    The tree and the ladder are recording stand-ins."""
+    import random
+    import time
+
+    from random_missions import brute, small_mission
+
+    _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
+    found = brute(instance, decision_sets)
+
+    class Ladder:
+        over = True
+
+        def __init__(self, *args, **kwargs):
+            pass
+
+        def climb(self, deadline):
+            return iter(())
+
+    lifts = []
+
+    class Tree:
+        pieces = 0
+
+        def __init__(self, mission, columns, name, root):
+            self.root = root
+
+        def lift(self, best, deadline):
+            lifts.append(deadline)
+            self.pieces += 1
+            return self.root  # no higher: the bound stays valid
+
+    monkeypatch.setattr(certificate, "Ladder", Ladder)
+    monkeypatch.setattr(certificate, "StartTree", Tree)
+    monkeypatch.setattr(certificate, "coupled_tasks", lambda instance: [0])
+    monkeypatch.setattr(certificate, "STARTS_MIN_EXCESS", 0.0)
+    monkeypatch.setattr(certificate.Certificate, "_gap_at_ideal", lambda self: at_ideal)
+    search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
+                            hints=[found.plans["makespan_h"]])
+    deadline = time.monotonic() + 60.0
+    certificate.Certificate(search).relax(deadline)
+    assert len(lifts) == (2 if at_ideal else 1) and lifts[0] < deadline
+    assert lifts[1:] == ([deadline] if at_ideal else [])
