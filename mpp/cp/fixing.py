@@ -302,6 +302,9 @@ class Ladder:
         self.over = self.known >= self.top
         """Whether the ladder has ended: the optimum is proven, a level has a plan or
         the first bars too few pairs."""
+        self.skipped: tuple[int, int] | None = None
+        """The first level's barred and settled pairs, where they were too few for it
+        to be solved."""
 
     def level(self, step: float) -> float:
         """The objective's value ``step`` (relative) above L, at most the last level."""
@@ -341,6 +344,7 @@ class Ladder:
                     self.step > SETTLED_REACH
                     or settled(mission, fixing) < MIN_SETTLED * pairs):
                 self.over = True
+                self.skipped = len(fixing.barred), settled(mission, fixing)
                 return
             result = self._solve(fixing, most, deadline)
             # a plan above the level is above its bound too: the bound holds for every

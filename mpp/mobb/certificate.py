@@ -235,6 +235,14 @@ class Certificate:
             self.search.ideal[0] = max(self.search.ideal[0], level.bound)
             if self.search.budget_spent():
                 return
+        self._log_skipped(ladder, "over every plan")
+
+    def _log_skipped(self, ladder: Ladder, where: str) -> None:
+        """Log that ``ladder`` (over the plans ``where``) solved no level, if it skipped
+        its first for too few pairs barred or settled."""
+        if ladder.skipped is not None:
+            log.info("fixing: no level %s (the first bars %d and settles %d of %d pairs)",
+                     where, *ladder.skipped, len(self.solver.mission.x))
 
     def _take(self, level: Level, where: str) -> None:
         """Count a fixing level as a sub-solve, log it (over the plans ``where``) and
@@ -343,6 +351,7 @@ class Certificate:
             self.search.statements.append(((None, cap), level.bound))
             if self.search.budget_spent():
                 break
+        self._log_skipped(ladder, f"with makespan_h <= {cap:.6g}")
         return True
 
     def _best_under(self, cap: float) -> float:

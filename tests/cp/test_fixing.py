@@ -246,6 +246,8 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     far = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0,
                  known=duals.bound + (SETTLED_REACH - FIXING_STEP + 1e-3) * abs(duals.bound))
     assert list(far.climb()) == [] and far.over  # far above L it is not
+    barred_far, settled_far = far.skipped  # every pair settled, too few barred
+    assert settled_far == len(solver.mission.x) > barred_far and near.skipped is None
     some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
     assert 0 < len(some) < len(through)
     assert all(some[pair] == through[pair] for pair in some)
