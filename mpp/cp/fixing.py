@@ -75,22 +75,24 @@ the 6.168 h plan after a 49.4 s first stage; in another run, capped at a quarter
 stage found the same plan in 7.7 s; docs/benchmarks.md)."""
 
 MIN_SETTLED = 2 / 3
-"""A `Ladder` whose first level bars too few pairs is still climbed where it settles
-this share of them (`settled`), unless that level lies more than `SETTLED_REACH` above
-L: t18_s1's first level, with 30 of 88 pairs barred and every UAV's task sets, is
+"""A `Ladder` whose first level bars too few pairs is still climbed where it settles this
+share of them (`settled`; every pair where that level lies more than `SETTLED_REACH`
+above L): t18_s1's first level, with 30 of 88 pairs barred and every UAV's task sets, is
 proven in 2.4 s and the next (at its best plan) in 12.4 s; t25_s1's, with 44 of 180
-barred, was not in 120 s with five UAVs' sets (about 40 % settled) and was in 8.3 s
-with nine (`docs/benchmarks.md`)."""
+barred, was not in 120 s with five UAVs' sets (about 40 % settled) and was in 8.3 s with
+nine (`docs/benchmarks.md`)."""
 
 SETTLED_REACH = 0.008
-"""How far above L (relative) a `Ladder`'s first level may lie for settling pairs
-(`MIN_SETTLED`) to count. Above the start tree's bound t25_s1's first levels, 2.3-2.5 %
-above L, settled two thirds with 34-41 of 180 pairs barred and were cut short after
-133-358 s, and t25_s3's, 0.98 % above L with 65 of 174 barred, after 172 s; under a
-makespan cap of t18_s1, 0.62 % above L (the ideal distance known 0.37 % above it), one
-that settled every pair with 33-41 of 88 barred was proven in 2.8 s, and where settling
-did not count above a known bound the certificate skipped that ladder and left its last
-20 s unused (`docs/benchmarks.md`)."""
+"""How far above L (relative) a `Ladder`'s first level may lie for settling `MIN_SETTLED`
+of the pairs to count; farther, it must settle every pair. Above the start tree's bound
+t25_s1's first levels, 2.3-2.5 % above L, settled two thirds with 34-41 of 180 pairs
+barred and were cut short after 133-358 s, and t25_s3's, 0.98 % above L with 65 of 174
+barred, after 172 s; under a makespan cap of t18_s1, 0.62 % above L (the ideal distance
+known 0.37 % above it), one that settled every pair with 33-41 of 88 barred was proven in
+2.8 s, and where settling did not count above a known bound the certificate skipped that
+ladder and left its last 20 s unused; t12_s1's, 1.32 % above L over the tree's bound,
+settles all 36 pairs with 8-9 barred, and skipped, left its front unproven
+(`docs/benchmarks.md`)."""
 
 LEVEL_RATIO = 1.5
 """How much farther above the bound each level of a `Ladder` lies than the last proven
@@ -263,17 +265,17 @@ class Ladder:
     `FIXING_STEP` below it); after a level cut short, the next halves the way towards the
     last proven one, down to steps of `FIXING_STEP`. `climb` solves them until a deadline,
     and a later call goes on where the last stopped. Nothing is solved if the first level
-    bars fewer than ``min_barred`` of the (task, UAV) pairs and either settles fewer than
-    `MIN_SETTLED` or lies more than `SETTLED_REACH` above L: there CP-SAT rarely proves a
-    level (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan cap, for the duals of
-    a generation under it) the levels are over the plans within them. Objectives ``then``
-    order a level's plans of the least f after it (lexicographic stages, each a share of the
-    first's time: `LATER_STAGE_EFFORT`), so that a front's walk under makespan caps takes
-    the fastest of them. With ``close`` > 0 the last level lies that far (relative) below
-    ``best`` instead of at it: proven empty, it bounds f within ``close`` of the best plan,
-    which is all a front's certificate needs, and it is proven several times faster than
-    ``best`` itself, where CP-SAT must also prove the plans at ``best`` optimal
-    (`TOP_MARGIN`)."""
+    bars fewer than ``min_barred`` of the (task, UAV) pairs and settles fewer than
+    `MIN_SETTLED` (fewer than all, where it lies more than `SETTLED_REACH` above L): there
+    CP-SAT rarely proves a level (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan
+    cap, for the duals of a generation under it) the levels are over the plans within them.
+    Objectives ``then`` order a level's plans of the least f after it (lexicographic stages,
+    each a share of the first's time: `LATER_STAGE_EFFORT`), so that a front's walk under
+    makespan caps takes the fastest of them. With ``close`` > 0 the last level lies that far
+    (relative) below ``best`` instead of at it: proven empty, it bounds f within ``close``
+    of the best plan, which is all a front's certificate needs, and it is proven several
+    times faster than ``best`` itself, where CP-SAT must also prove the plans at ``best``
+    optimal (`TOP_MARGIN`)."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
@@ -340,9 +342,9 @@ class Ladder:
                     uavs=unbounded)
                 self.bounded |= set(unbounded)  # the sets listed stay: their bars did not change
                 fixing = fix(mission, self.duals, self.through, most, self.columns, fixing.sets)
+            enough = MIN_SETTLED if self.step <= SETTLED_REACH else 1.0
             if self.proven == self.known and len(fixing.barred) < self.min_barred * pairs and (
-                    self.step > SETTLED_REACH
-                    or settled(mission, fixing) < MIN_SETTLED * pairs):
+                    settled(mission, fixing) < enough * pairs):
                 self.over = True
                 self.skipped = len(fixing.barred), settled(mission, fixing)
                 return

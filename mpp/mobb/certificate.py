@@ -88,9 +88,9 @@ class Certificate:
         those levels go in rounds until a round proves and finds nothing, or the
         certificate closes (`Search.closed`); then, where the least f1 is proven, the
         levels under caps at the sweep's step close it (`close_by_levels`); and where
-        time is left and the certified gap is at the ideal f1, the tree goes on from
-        where it stopped (t25_s1: the levels skipped, the caps done after 4.6 of its
-        10 minutes)."""
+        time is left and the corner that sets the certified gap lies at the ideal f1,
+        the tree goes on from where it stopped (t25_s1: the levels skipped, the caps
+        done after 4.6 of its 10 minutes)."""
         search = self.search
         plans = [r.plan for r in search.found.values() if r.plan is not None] + list(search.hints)
         relaxations = Relaxations(self.solver.mission, plans)
@@ -134,7 +134,7 @@ class Certificate:
             rounds = self._progress() != before
         if capped and _attained(self.search.known(), self.search.ideal[0]):
             self.close_by_levels(relaxations, deadline)
-        if self.tree is not None and _left(deadline) > 0 and self._gap_at_ideal():
+        if self.tree is not None and _left(deadline) > 0 and self._worst_at_ideal():
             self._lift_tree(deadline)  # the time the rest left, where the tree lifts the gap
 
     def lift_by_starts(self, relaxations: Relaxations, deadline: float | None) -> None:
@@ -178,6 +178,16 @@ class Certificate:
         known = self.search.known()
         gap = certified_gap(known, self.search.lower_bound_set().corners)
         return gap is not None and gap <= first_excess(known, self.search.ideal[0]) + 1e-9
+
+    def _worst_at_ideal(self) -> bool:
+        """Whether the corner that sets the certified gap (`worst_corner`) lies at the
+        ideal f1: a higher ideal f1 raises it (t25_s1: the corner at the ideal distance
+        and the fastest point's makespan, where the least f1's excess is less than
+        the gap)."""
+        known = self.search.known()
+        corners = self.search.lower_bound_set().corners
+        return bool(known and corners) and (
+            worst_corner(known, corners)[0] <= self.search.ideal[0] * (1 + 1e-9))
 
     def _log_gap(self, what: str) -> None:
         """Log the certified gap, its floor at the ideal f1 and ``what`` follows."""

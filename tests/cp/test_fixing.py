@@ -215,8 +215,8 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     them. Where it must settle more than every pair (`MIN_SETTLED` above 1), it solves a
     first level exactly where the pairs' bounds, all of them, bar at least that share
     there, at every share; where it settles every pair (here each UAV's task sets are
-    listed), always, but not where a bound already known puts it more than
-    `SETTLED_REACH` above L; and a bound it gives up on is
+    listed), always, and where a bound already known puts it more than `SETTLED_REACH`
+    above L only while it settles every pair; and a bound it gives up on is
     one the pairs' bounds need not give (`through_bounds` stops starting solves, and
     every bound it gave is the full run's)."""
     import mpp.cp.fixing
@@ -243,11 +243,18 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     near = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0,
                   known=duals.bound + 1e-3 * abs(duals.bound))
     assert list(near.climb())  # a first level near L: settling is enough
-    far = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0,
-                 known=duals.bound + (SETTLED_REACH - FIXING_STEP + 1e-3) * abs(duals.bound))
-    assert list(far.climb()) == [] and far.over  # far above L it is not
-    barred_far, settled_far = far.skipped  # every pair settled, too few barred
-    assert settled_far == len(solver.mission.x) > barred_far and near.skipped is None
+    far_above = duals.bound + (SETTLED_REACH - FIXING_STEP + 1e-3) * abs(duals.bound)
+    far = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0, known=far_above)
+    assert list(far.climb())  # far above L settling every pair is enough
+    listing = mpp.cp.fixing.task_sets
+    unlisted = min(u for _, u in solver.mission.x if u in duals.least)
+    monkeypatch.setattr(mpp.cp.fixing, "task_sets", lambda columns, name, u, *args: (
+        None if u == unlisted else listing(columns, name, u, *args)))
+    monkeypatch.setattr(mpp.cp.fixing, "through_bounds", lambda *args, **kwargs: {})
+    part = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0, known=far_above)
+    assert list(part.climb()) == [] and part.over  # one UAV's pairs unsettled: it is not
+    barred_part, settled_part = part.skipped
+    assert barred_part <= settled_part < len(solver.mission.x) and near.skipped is None
     some = through_bounds(relaxations.columns, duals, give_up=lambda done: len(done) > 0)
     assert 0 < len(some) < len(through)
     assert all(some[pair] == through[pair] for pair in some)
@@ -481,3 +488,4 @@ def test_a_level_proven_empty_by_has_plan_is_not_minimised(monkeypatch):
     monkeypatch.setattr(solver, "has_plan", lambda *args, **kwargs: True)
     first, = Ladder(solver, relaxations.columns, duals, best, close=1e-4).climb()
     assert first.result.status == Status.FEASIBLE and minimised == [first.most]
+

@@ -314,6 +314,8 @@ def _recording_ladder(built: list, bound: float) -> type:
     from mpp.cp.solve import Result, Status
 
     class Ladder:
+        skipped = None
+
         def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
                      then=(), close=0.0, known=-math.inf):
             built.append((given, best, bounds))
@@ -343,7 +345,7 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
     climbs = []
 
     class Ladder:
-        over = False
+        over, skipped = False, None
 
         def __init__(self, *args, **kwargs):
             pass
@@ -359,7 +361,7 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
     cert = certificate.Certificate(search)
     capped = []
     monkeypatch.setattr(certificate, "Ladder", Ladder)
-    monkeypatch.setattr(certificate.Certificate, "_gap_at_ideal", lambda self: at_ideal)
+    monkeypatch.setattr(certificate.Certificate, "_worst_at_ideal", lambda self: at_ideal)
     monkeypatch.setattr(certificate.Certificate, "lift_capped_corner",
                         lambda self, relaxations, deadline: capped.append(deadline))
     deadline = time.monotonic() + 600.0
@@ -386,7 +388,7 @@ def test_the_start_tree_runs_only_where_the_least_f1_is_far_above_the_ideal(monk
     found = brute(instance, decision_sets)
 
     class Ladder:
-        over = True
+        over, skipped = True, None
 
         def __init__(self, *args, **kwargs):
             pass
@@ -655,8 +657,8 @@ def test_closing_by_levels_walks_the_front_to_its_end(monkeypatch):
 def test_the_start_tree_goes_on_with_the_time_left_where_the_gap_is_at_the_ideal(
         monkeypatch, at_ideal):
     """After the levels and the caps, `Certificate.relax` gives the tree over coupled
-    starts the time left, from where it stopped, exactly where the certified gap is at
-    the ideal f1 (which only it and the levels lift), and keeps the bound it reaches.
+    starts the time left, from where it stopped, exactly where the corner that sets the
+    certified gap lies at the ideal f1 (which only it and the levels lift).
     The tree and the ladder are recording stand-ins."""
     import random
     import time
@@ -667,7 +669,7 @@ def test_the_start_tree_goes_on_with_the_time_left_where_the_gap_is_at_the_ideal
     found = brute(instance, decision_sets)
 
     class Ladder:
-        over = True
+        over, skipped = True, None
 
         def __init__(self, *args, **kwargs):
             pass
@@ -692,10 +694,24 @@ def test_the_start_tree_goes_on_with_the_time_left_where_the_gap_is_at_the_ideal
     monkeypatch.setattr(certificate, "StartTree", Tree)
     monkeypatch.setattr(certificate, "coupled_tasks", lambda instance: [0])
     monkeypatch.setattr(certificate, "STARTS_MIN_EXCESS", 0.0)
-    monkeypatch.setattr(certificate.Certificate, "_gap_at_ideal", lambda self: at_ideal)
+    monkeypatch.setattr(certificate.Certificate, "_worst_at_ideal", lambda self: at_ideal)
     search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
                             hints=[found.plans["makespan_h"]])
     deadline = time.monotonic() + 60.0
     certificate.Certificate(search).relax(deadline)
     assert len(lifts) == (2 if at_ideal else 1) and lifts[0] < deadline
     assert lifts[1:] == ([deadline] if at_ideal else [])
+
+
+@pytest.mark.parametrize(("corners", "at_ideal"), [
+    ([(95.0, 3.0), (108.0, 2.95)], True),  # the worst, (95, 3), is 15.8 % from (110, 3)
+    ([(95.0, 3.0), (100.0, 2.0)], False)])  # the worst, (100, 2), is 50 % from (110, 3)
+def test_the_worst_corner_at_the_ideal_f1(corners, at_ideal):
+    """`Certificate._worst_at_ideal` by hand: the points (100, 5) and (110, 3), the
+    ideal f1 95; the corner farthest from its nearest point (the multiplicative
+    excess) lies at the ideal f1 or above it."""
+    from types import SimpleNamespace
+
+    search = SimpleNamespace(known=lambda: [(100.0, 5.0), (110.0, 3.0)], ideal=[95.0, 2.0],
+                             lower_bound_set=lambda: SimpleNamespace(corners=corners))
+    assert certificate.Certificate(search)._worst_at_ideal() is at_ideal
