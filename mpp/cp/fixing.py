@@ -94,6 +94,13 @@ ladder and left its last 20 s unused; t12_s1's, 1.32 % above L over the tree's b
 settles all 36 pairs with 8-9 barred, and skipped, left its front unproven
 (`docs/benchmarks.md`)."""
 
+FAR_OPEN_PAIRS = 64
+"""A first level more than `SETTLED_REACH` above L that settles every pair is solved only
+where it leaves at most this many pairs open (not barred): t12_s1's, 1.32 % above L
+over the start tree's bound, leaves 27 of 36 open, and its front is proven in 51.5 s;
+t25_s1's, 1.79 % above L under a makespan cap, left 127 of 180 open and was cut short
+after 237.8 s (t25_s3's, 0.98 % above, 109 of 174, after 172 s; `docs/benchmarks.md`)."""
+
 LEVEL_RATIO = 1.5
 """How much farther above the bound each level of a `Ladder` lies than the last proven
 empty: t25_s2's levels took 2.4-3.3 times as long half as far again, 8.8 times twice as
@@ -266,16 +273,17 @@ class Ladder:
     last proven one, down to steps of `FIXING_STEP`. `climb` solves them until a deadline,
     and a later call goes on where the last stopped. Nothing is solved if the first level
     bars fewer than ``min_barred`` of the (task, UAV) pairs and settles fewer than
-    `MIN_SETTLED` (fewer than all, where it lies more than `SETTLED_REACH` above L): there
-    CP-SAT rarely proves a level (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan
-    cap, for the duals of a generation under it) the levels are over the plans within them.
-    Objectives ``then`` order a level's plans of the least f after it (lexicographic stages,
-    each a share of the first's time: `LATER_STAGE_EFFORT`), so that a front's walk under
-    makespan caps takes the fastest of them. With ``close`` > 0 the last level lies that far
-    (relative) below ``best`` instead of at it: proven empty, it bounds f within ``close``
-    of the best plan, which is all a front's certificate needs, and it is proven several
-    times faster than ``best`` itself, where CP-SAT must also prove the plans at ``best``
-    optimal (`TOP_MARGIN`)."""
+    `MIN_SETTLED` (fewer than all, or leaves more than `FAR_OPEN_PAIRS` open, where it lies
+    more than `SETTLED_REACH` above L): there CP-SAT rarely proves a level
+    (`docs/benchmarks.md`). With CP-unit ``bounds`` (a makespan cap, for the duals of a
+    generation under it) the levels are over the plans within them. Objectives ``then``
+    order a level's plans of the least f after it (lexicographic stages, each a share of the
+    first's time: `LATER_STAGE_EFFORT`), so that a front's walk under makespan caps takes
+    the fastest of them. With ``close`` > 0 the last level lies that far (relative) below
+    ``best`` instead of at it: proven empty, it bounds f within ``close`` of the best plan,
+    which is all a front's certificate needs, and it is proven several times faster than
+    ``best`` itself, where CP-SAT must also prove the plans at ``best`` optimal
+    (`TOP_MARGIN`)."""
 
     def __init__(self, solver: Solver, columns: ColumnGeneration, duals: Duals,
                  best: float, hint: Plan | None = None, workers: int | None = None,
@@ -342,9 +350,10 @@ class Ladder:
                     uavs=unbounded)
                 self.bounded |= set(unbounded)  # the sets listed stay: their bars did not change
                 fixing = fix(mission, self.duals, self.through, most, self.columns, fixing.sets)
-            enough = MIN_SETTLED if self.step <= SETTLED_REACH else 1.0
+            far = self.step > SETTLED_REACH
+            too_open = far and pairs - len(fixing.barred) > FAR_OPEN_PAIRS
             if self.proven == self.known and len(fixing.barred) < self.min_barred * pairs and (
-                    settled(mission, fixing) < enough * pairs):
+                    too_open or settled(mission, fixing) < (1.0 if far else MIN_SETTLED) * pairs):
                 self.over = True
                 self.skipped = len(fixing.barred), settled(mission, fixing)
                 return

@@ -245,7 +245,12 @@ def test_the_pairs_bounds_give_up_only_where_the_first_level_would_be_skipped(
     assert list(near.climb())  # a first level near L: settling is enough
     far_above = duals.bound + (SETTLED_REACH - FIXING_STEP + 1e-3) * abs(duals.bound)
     far = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0, known=far_above)
-    assert list(far.climb())  # far above L settling every pair is enough
+    assert list(far.climb())  # far above L settling every pair is enough, few pairs open
+    open_pairs = mpp.cp.fixing.FAR_OPEN_PAIRS
+    monkeypatch.setattr(mpp.cp.fixing, "FAR_OPEN_PAIRS", 0)
+    crowded = Ladder(solver, relaxations.columns, duals, best, min_barred=1.0, known=far_above)
+    assert list(crowded.climb()) == [] and crowded.skipped is not None  # too many open
+    monkeypatch.setattr(mpp.cp.fixing, "FAR_OPEN_PAIRS", open_pairs)
     listing = mpp.cp.fixing.task_sets
     unlisted = min(u for _, u in solver.mission.x if u in duals.least)
     monkeypatch.setattr(mpp.cp.fixing, "task_sets", lambda columns, name, u, *args: (
