@@ -361,7 +361,7 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
     cert = certificate.Certificate(search)
     capped = []
     monkeypatch.setattr(certificate, "Ladder", Ladder)
-    monkeypatch.setattr(certificate.Certificate, "_worst_at_ideal", lambda self: at_ideal)
+    monkeypatch.setattr(certificate.Certificate, "_gap_at_ideal", lambda self: at_ideal)
     monkeypatch.setattr(certificate.Certificate, "lift_capped_corner",
                         lambda self, relaxations, deadline: capped.append(deadline))
     deadline = time.monotonic() + 600.0
