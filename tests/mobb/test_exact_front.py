@@ -372,6 +372,18 @@ def test_the_levels_go_on_after_the_caps_only_where_the_gap_is_at_the_ideal(
         assert len(climbs) == 1 and climbs[0] < deadline and capped == [deadline]
 
 
+class _EndedLadder:
+    """A stand-in for `certificate.Ladder` that has ended: it climbs no level."""
+
+    over, skipped = True, None
+
+    def __init__(self, *args, **kwargs):
+        pass
+
+    def climb(self, deadline):
+        return iter(())
+
+
 def test_the_start_tree_runs_only_where_the_least_f1_is_far_above_the_ideal(monkeypatch):
     """`Certificate.relax` runs the tree over coupled starts exactly where the least f1
     known lies `STARTS_MIN_EXCESS` or more above the ideal f1 after the relaxations:
@@ -387,16 +399,7 @@ def test_the_start_tree_runs_only_where_the_least_f1_is_far_above_the_ideal(monk
     _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
     found = brute(instance, decision_sets)
 
-    class Ladder:
-        over, skipped = True, None
-
-        def __init__(self, *args, **kwargs):
-            pass
-
-        def climb(self, deadline):
-            return iter(())
-
-    monkeypatch.setattr(certificate, "Ladder", Ladder)
+    monkeypatch.setattr(certificate, "Ladder", _EndedLadder)
     excesses = []
     monkeypatch.setattr(certificate.Certificate, "lift_by_starts", lambda self, r, d: (
         excesses.append(first_excess(self.search.known(), self.search.ideal[0]))))
@@ -668,15 +671,6 @@ def test_the_start_tree_goes_on_with_the_time_left_where_the_gap_is_at_the_ideal
     _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
     found = brute(instance, decision_sets)
 
-    class Ladder:
-        over, skipped = True, None
-
-        def __init__(self, *args, **kwargs):
-            pass
-
-        def climb(self, deadline):
-            return iter(())
-
     lifts = []
 
     class Tree:
@@ -690,7 +684,7 @@ def test_the_start_tree_goes_on_with_the_time_left_where_the_gap_is_at_the_ideal
             self.pieces += 1
             return self.root  # no higher: the bound stays valid
 
-    monkeypatch.setattr(certificate, "Ladder", Ladder)
+    monkeypatch.setattr(certificate, "Ladder", _EndedLadder)
     monkeypatch.setattr(certificate, "StartTree", Tree)
     monkeypatch.setattr(certificate, "coupled_tasks", lambda instance: [0])
     monkeypatch.setattr(certificate, "STARTS_MIN_EXCESS", 0.0)
