@@ -313,8 +313,8 @@ class Ladder:
         """Whether the ladder has ended: the optimum is proven, a level has a plan or
         the first bars too few pairs."""
         self.skipped: tuple[int, int] | None = None
-        """The first level's barred and settled pairs, where they were too few for it
-        to be solved."""
+        """The first level's barred and settled pairs, where they were too few (or, far
+        above L, too many pairs were open) for it to be solved."""
 
     def level(self, step: float) -> float:
         """The objective's value ``step`` (relative) above L, at most the last level."""
@@ -352,10 +352,11 @@ class Ladder:
                 fixing = fix(mission, self.duals, self.through, most, self.columns, fixing.sets)
             far = self.step > SETTLED_REACH
             too_open = far and pairs - len(fixing.barred) > FAR_OPEN_PAIRS
+            settled_pairs = settled(mission, fixing)
             if self.proven == self.known and len(fixing.barred) < self.min_barred * pairs and (
-                    too_open or settled(mission, fixing) < (1.0 if far else MIN_SETTLED) * pairs):
+                    too_open or settled_pairs < (1.0 if far else MIN_SETTLED) * pairs):
                 self.over = True
-                self.skipped = len(fixing.barred), settled(mission, fixing)
+                self.skipped = len(fixing.barred), settled_pairs
                 return
             result = self._solve(fixing, most, deadline)
             # a plan above the level is above its bound too: the bound holds for every
@@ -384,7 +385,6 @@ class Ladder:
                 self.over = True
             if result.status != Status.INFEASIBLE or left() < LEVEL_GROWTH * result.seconds:
                 return
-
 
     def _solve(self, fixing: Fixing, most: float, deadline: float | None) -> Result:
         """CP-SAT over the plans of the level ``most`` kept by ``fixing``: below the best

@@ -242,7 +242,7 @@ class Solver:
                  workers: int | None = None) -> bool | None:
         """Whether some plan keeps CP-unit ``bounds`` and ``restriction``; None if CP-SAT
         does not decide it within ``time_limit``. Nothing is minimised: CP-SAT proved
-        t18_s1's fixing levels empty 1.1-2.6 times as fast so as by minimising over them
+        t18_s1's fixing levels empty 1.1-2.6 times as fast as by minimising over them
         (`docs/benchmarks.md`)."""
         began = time.perf_counter()
         solver = cp_model.CpSolver()
