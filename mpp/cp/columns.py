@@ -71,6 +71,19 @@ PRICING_THREADS = 2
 MAX_ITERATIONS = 500
 """Master LP solves at most."""
 
+SMOOTHING = 0.9
+"""The stability centre's share of the duals a generation over every plan prices
+(`ColumnGeneration.bound`). From the reference plans' routes, the generation over every
+plan took (two runs against three, idle machine) 9.9 against 12.6 s on t18_s1, 21.3
+against 33.3 s on t25_s1 and 29.6 against 41.0 s on t25_s3, 13.6 against 13.2 s on
+t25_s2 (at 0.8: 8.8, 20.8, 27.5, 18.9 s; at 0.6, once, 10.0, 35.9, 32.0, 9.5 s). Smoothed
+towards the converged duals over every plan, t18_s2's 45 makespan caps took 51.6-62.7 s
+against 16.0-22.4 s; towards their parents' duals, 30 of t25_s1's start-tree halves
+226.4 against 104.2 s (`docs/benchmarks.md`)."""
+
+MISPRICING_STEP = 0.3
+"""How much `SMOOTHING`'s share falls after an iteration that finds no new route."""
+
 COVER_SECONDS = 2.0
 """CP-SAT's time for `ColumnGeneration.cover`, the integer choice among the routes."""
 
@@ -88,6 +101,22 @@ class Duals(NamedTuple):
     charge: Mapping[int, float]
     least: Mapping[int, float]
     bound: float
+
+
+class Centre(NamedTuple):
+    """Duals of the master's rows, as a generation's pricing is smoothed towards them
+    (`ColumnGeneration.bound`): the tasks' pi >= 0 and the GCS rows' rho <= 0 (by
+    their `RoutingLP.gcs_limits` entry; 0 for a row left out)."""
+
+    tasks: tuple[float, ...]
+    rows: Mapping[tuple[frozenset[int], int], float]
+
+    def towards(self, other: Centre, step: float) -> Centre:
+        """The duals ``step`` of the way from these to ``other``'s, on ``other``'s rows."""
+        return Centre(tuple((1 - step) * a + step * b
+                            for a, b in zip(self.tasks, other.tasks, strict=True)),
+                      {limit: (1 - step) * self.rows.get(limit, 0.0) + step * d
+                       for limit, d in other.rows.items()})
 
 
 class Route(NamedTuple):
@@ -385,7 +414,21 @@ class ColumnGeneration:
         most ``makespan`` hours, if given: every route back by then), the best
         Lagrangian bound of the iterations until the master LP's optimum is proven, the
         bound reaches ``enough``, `MAX_ITERATIONS` or ``time_limit`` seconds; at least
-        ``floor`` (a known bound)."""
+        ``floor`` (a known bound).
+
+        Over every plan, once the routing LP has a solution in ``name``, the pricing is
+        smoothed (Wentges 1997, "Weighted Dantzig-Wolfe decomposition for linear
+        mixed-integer programming", International Transactions in Operational Research
+        4(2)) towards a stability centre: first the routing LP's task duals
+        (`RoutingLP.duals`), priced alone, then the duals of the best bound so far. The
+        duals priced are `SMOOTHING` of the centre's and the rest the master's, that
+        share falling by `MISPRICING_STEP` after each iteration whose routes are all in
+        the master already. Any duals give a valid bound, and near the centre the first
+        masters' duals, mostly their slacks' penalties, do not make the pricing slow.
+        Under a makespan cap and in the start tree's pieces, generations that start
+        warm from converged routes, smoothing slowed them (`SMOOTHING`), so they price
+        the master's duals."""
+
         deadline = time.monotonic() + time_limit
         mission = self.relaxation.mission
         back_by = None if makespan is None else return_by(mission, makespan)
@@ -429,29 +472,44 @@ class ColumnGeneration:
                 add(route)
         best = floor
         calm = self.calm or back_by is not None  # from the routes of a converged generation
+        centre = (Centre(self.relaxation.duals[name], {})
+                  if back_by is None and name in self.relaxation.duals else None)
+        centre_bound, share = -math.inf, 1.0 if centre is not None else 0.0
         for _ in range(MAX_ITERATIONS):
             if lp.Solve() != pywraplp.Solver.OPTIMAL:
                 break
             master = objective.Value()
-            duals = [max(0.0, row.dual_value()) for row in cover]
-            capacity = [min(0.0, row.dual_value()) for row in hall]
-            charge = {u: -sum(d for d, (members, _) in zip(capacity, limits, strict=True)
-                              if u in members) for u in self.flyers}
-            bound, found, least = self._price(name, duals, {u: row.dual_value() - charge[u]
-                                                            for u, row in once.items()},
-                                              deadline, back_by, charge, calm)
-            bound += sum(d * most for d, (_, most) in zip(capacity, limits, strict=True))
+            at = Centre(tuple(max(0.0, row.dual_value()) for row in cover),
+                        {limit: min(0.0, row.dual_value())
+                         for limit, row in zip(limits, hall, strict=True)})
+            if centre is not None:
+                at = centre.towards(at, 1.0 - share)
+            charge = {u: -sum(d for (members, _), d in at.rows.items() if u in members)
+                      for u in self.flyers}
+            bound, found, least = self._price(
+                name, list(at.tasks), {u: (1 - share) * row.dual_value() - charge[u]
+                                       for u, row in once.items()},
+                deadline, back_by, charge, calm or share == 1.0)
+            bound += sum(d * most for (_, most), d in at.rows.items())
             derated = bound * (1 - BOUND_DERATE)
             known = self.duals.get((name, back_by))
             if math.isfinite(derated) and (known is None or derated > known.bound):
-                self.duals[name, back_by] = Duals(name, back_by, tuple(duals), charge, least,
+                self.duals[name, back_by] = Duals(name, back_by, at.tasks, charge, least,
                                                   derated)
             best = max(best, derated)
-            calm = calm or bound > 0
+            calm = calm or (bound > 0 and share < 1.0)
+            if bound > centre_bound:
+                centre, centre_bound = at, bound
             self.routes += found
             changed = [add(route) for route in found]  # all added, not just the first
-            if not any(changed) or bound >= master - 1e-7 * abs(master) or best >= enough:
+            if centre_bound >= master - 1e-7 * abs(master) or best >= enough:
                 break
+            if share == 1.0:
+                share = SMOOTHING  # the centre priced: smoothed from here on
+            elif not any(changed):  # a mispricing, or the master's optimum as far as priced
+                if share == 0.0:
+                    break
+                share = max(0.0, share - MISPRICING_STEP)
         return best
 
     def cover(self, name: str, makespan: float | None = None,

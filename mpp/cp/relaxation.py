@@ -79,9 +79,13 @@ class RoutingLP:
             self.arcs_of[u].append(key)
             out[u, i].append(var)
             into[u, j].append(var)
-        for t, task in enumerate(inst.tasks):
-            self._row(task.uavs_required, task.uavs_required,
-                      [(1.0, self.x[t, u]) for u in mission.flyers[t]])
+        self.cover = [self._row(task.uavs_required, task.uavs_required,
+                                [(1.0, self.x[t, u]) for u in mission.flyers[t]])
+                      for t, task in enumerate(inst.tasks)]
+        self.duals: dict[str, tuple[float, ...]] = {}
+        """Each objective's task duals (clipped at 0) at the last LP optimum `bound`
+        reached: the route relaxation's first stability centre
+        (`mpp.cp.columns.ColumnGeneration.bound`)."""
         for u, uav in enumerate(inst.uavs):
             tasks = mission.nodes[u]  # x[t, u] exists exactly for these
             for node, t in enumerate(tasks, start=1):
@@ -109,12 +113,13 @@ class RoutingLP:
                 elif xa is not None and xb is not None:
                     self._row(-math.inf, 1.0, [(1.0, xa), (1.0, xb)])
 
-    def _row(self, low: float, high: float, terms: list) -> None:
+    def _row(self, low: float, high: float, terms: list) -> pywraplp.Constraint:
         """The constraint low <= sum(coefficient * variable) <= high (terms distinct)."""
         lp = self.lp
         row = lp.Constraint(max(low, -lp.infinity()), min(high, lp.infinity()))
         for coefficient, var in terms:
             row.SetCoefficient(var, coefficient)
+        return row
 
     def bound(self, name: str, time_limit: float = math.inf) -> float:
         """A lower bound on ``name`` (one of `SUMMED`) over every plan: the LP optimum
@@ -136,6 +141,7 @@ class RoutingLP:
             if lp.Solve() != pywraplp.Solver.OPTIMAL:
                 break
             value = objective.Value() * (1 - BOUND_DERATE)
+            self.duals[name] = tuple(max(0.0, row.dual_value()) for row in self.cover)
             if time.monotonic() >= deadline or not self._cut():
                 break
         return max(0.0, value)

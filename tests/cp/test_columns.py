@@ -158,19 +158,22 @@ def test_labellings_that_give_up_leave_bounds_under_every_plan(seed, monkeypatch
 
 
 def test_uncalm_duals_are_priced_by_cp_sat_and_calm_ones_by_the_labellings(monkeypatch):
-    """Over every plan the duals are calm from the iteration after the first positive
-    Lagrangian bound on, and under a makespan cap from the start; only calm duals reach
-    a labelling, and a labelling that gave up under a cap is tried again only under a
-    tighter one."""
+    """Over every plan the first duals priced are the routing LP's, the stability centre,
+    and calm; after them the smoothed duals are calm from the iteration after the first
+    positive Lagrangian bound on, and under a makespan cap from the start; only calm
+    duals reach a labelling, and a labelling that gave up under a cap is tried again
+    only under a tighter one."""
     instance = load_instance(LADDER / "t6_s1.json")
     calls: list[tuple[int | None, bool, float, int]] = []
     labelled: list[int] = []
+    priced: list[tuple[float, ...]] = []
     price, label = ColumnGeneration._price, labelling.Labelling.price
 
     def spy_price(self, name, duals, once, deadline, back_by, charge, calm):
         before = len(labelled)
         answer = price(self, name, duals, once, deadline, back_by, charge, calm)
         calls.append((back_by, calm, answer[0], len(labelled) - before))
+        priced.append(tuple(duals))
         return answer
 
     def spy_label(self, *args, **kwargs):
@@ -182,8 +185,9 @@ def test_uncalm_duals_are_priced_by_cp_sat_and_calm_ones_by_the_labellings(monke
     relaxations = Relaxations(MissionModel(instance))
     relaxations.bounds(["distance_nm"])
     over_all = [c for c in calls if c[0] is None]
-    assert not over_all[0][1]  # the first duals are mostly the master's penalties
-    for before, after in itertools.pairwise(over_all):
+    assert priced[0] == relaxations.flows.duals["distance_nm"] and over_all[0][1]
+    assert not over_all[1][1]  # a fifth of them the first master's, mostly its penalties
+    for before, after in itertools.pairwise(over_all[1:]):
         assert after[1] == (before[1] or before[2] > 0)
     assert all(count == 0 for _, calm, _, count in over_all if not calm)
     assert any(count > 0 for *_, count in over_all)
@@ -194,3 +198,21 @@ def test_uncalm_duals_are_priced_by_cp_sat_and_calm_ones_by_the_labellings(monke
     generation._gave_up[u] = 1000  # as if its labelling gave up when back by 1000 units
     assert generation._labels(u, 999)
     assert not generation._labels(u, 1000) and not generation._labels(u, math.inf)
+
+
+@pytest.mark.parametrize("name", sorted(INSTANCES))
+def test_any_stability_centre_converges_to_the_same_bound(name):
+    """Over every plan with no centre (the routing LP unsolved), smoothed towards the
+    routing LP's duals or towards ten times the slacks' penalties, the generation ends
+    at the same master optimum (within the pricing's rounding), each below the brute
+    force's: the centre changes the way there, not the bound."""
+    mission = MissionModel(load(name))
+    optimum = brute_force_named(name).optima["distance_nm"].value
+    solved, high = RoutingLP(mission), RoutingLP(mission)
+    solved.bound("distance_nm")
+    penalties = ColumnGeneration(high)._penalties("distance_nm")
+    high.duals["distance_nm"] = tuple(10 * p for p in penalties)
+    found = [ColumnGeneration(flows).bound("distance_nm")
+             for flows in (RoutingLP(mission), solved, high)]
+    assert all(_below(bound, optimum) for bound in found), (found, optimum)
+    assert max(found) - min(found) <= 1e-4 * optimum, found  # the pricing's rounding

@@ -81,7 +81,7 @@ def test_a_choice_without_a_core_is_cut_alone(monkeypatch):
     goes on to other choices, never the same one twice (a mission whose cheapest
     choices cannot be flown)."""
     monkeypatch.setattr(covers, "_core", lambda *args: [])
-    _, instance, _ = small_mission(random.Random("covers:6"), 800)
+    _, instance, _ = small_mission(random.Random("covers:89"), 800)
     solver = Solver(instance)
     relaxations = Relaxations(solver.mission)
     relaxations.bounds(["distance_nm"])
