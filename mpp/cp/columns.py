@@ -74,12 +74,12 @@ MAX_ITERATIONS = 500
 SMOOTHING = 0.9
 """The stability centre's share of the duals a generation over every plan prices
 (`ColumnGeneration.bound`). From the reference plans' routes, the generation over every
-plan took (two runs against three, idle machine) 9.9 against 12.6 s on t18_s1, 21.3
-against 33.3 s on t25_s1 and 29.6 against 41.0 s on t25_s3, 13.6 against 13.2 s on
-t25_s2 (at 0.8: 8.8, 20.8, 27.5, 18.9 s; at 0.6, once, 10.0, 35.9, 32.0, 9.5 s). Smoothed
-towards the converged duals over every plan, t18_s2's 45 makespan caps took 51.6-62.7 s
-against 16.0-22.4 s; towards their parents' duals, 30 of t25_s1's start-tree halves
-226.4 against 104.2 s (`docs/benchmarks.md`)."""
+plan took (means of three runs or more, idle machine) 9.5 against 12.6 s on t18_s1,
+20.2 against 35.4 s on t25_s1, 28.5 against 41.0 s on t25_s3 and 12.8 against 13.2 s
+on t25_s2 (at 0.8: 8.8, 21.2, 27.2 and 20.4 s). Smoothed towards the converged duals
+over every plan, t18_s2's 45 makespan caps took 51.6-62.7 s against 16.0-22.4 s;
+towards their parents' duals, 30 of t25_s1's start-tree halves 226.4 against 104.2 s
+(`docs/benchmarks.md`)."""
 
 MISPRICING_STEP = 0.3
 """How much `SMOOTHING`'s share falls after an iteration that finds no new route."""
