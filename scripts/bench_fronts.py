@@ -14,12 +14,11 @@ the limit, the hybrid's completion and the merged front. One CSV row per mission
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 from pathlib import Path
 
-from make_ladder import ladder_missions
+from make_ladder import add_selection, selected, write_rows
 
 from mpp.errors import NoPlanError
 from mpp.io import load_instance
@@ -70,27 +69,20 @@ def table(rows: list[dict]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--sizes", default="6,12,18,25")
-    parser.add_argument("--seeds", default="1,2,3")
+    add_selection(parser, "6,12,18,25")
     parser.add_argument("--time-limit", type=float, default=120.0)
     parser.add_argument("--objectives", default="distance_nm,makespan_h")
     parser.add_argument("--csv", type=Path, default=CSV)
     args = parser.parse_args(argv)
-    sizes = {int(s) for s in args.sizes.split(",")}
-    seeds = {int(s) for s in args.seeds.split(",")}
     objectives = tuple(args.objectives.split(","))
     rows = []
-    for mission in ladder_missions(sizes, seeds):
+    for mission in selected(args):
         if not mission.exists():
             print(f"{mission.name}: missing, skipped", file=sys.stderr)
             continue
         rows.append(run(mission, objectives, args.time_limit))
         print(f"{mission.stem}: {rows[-1]}", file=sys.stderr, flush=True)
-    args.csv.parent.mkdir(parents=True, exist_ok=True)
-    with args.csv.open("w", newline="") as out:
-        writer = csv.DictWriter(out, COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows(args.csv, COLUMNS, rows)
     print(table(rows))
     return 0
 

@@ -16,12 +16,11 @@ time is not (the machine, and the pricing's threads). One CSV row per run (defau
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 from pathlib import Path
 
-from make_ladder import ladder_missions
+from make_ladder import add_selection, selected, write_rows
 
 from mpp.cp.columns import Relaxations
 from mpp.cp.model import MissionModel
@@ -60,25 +59,18 @@ def table(rows: list[dict]) -> str:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--sizes", default="18,25")
-    parser.add_argument("--seeds", default="1,2,3")
+    add_selection(parser, "18,25")
     parser.add_argument("--repeats", type=int, default=2)
     parser.add_argument("--objective", default="distance_nm")
     parser.add_argument("--csv", type=Path, default=CSV)
     args = parser.parse_args(argv)
-    sizes = {int(s) for s in args.sizes.split(",")}
-    seeds = {int(s) for s in args.seeds.split(",")}
     rows = []
     for repeat in range(1, args.repeats + 1):
-        for mission in ladder_missions(sizes, seeds):
+        for mission in selected(args):
             rows.append(run(mission, args.objective, repeat))
             print(f"{mission.stem}: {rows[-1]}", file=sys.stderr, flush=True)
     rows.sort(key=lambda r: (r["tasks"], r["mission"], r["run"]))
-    args.csv.parent.mkdir(parents=True, exist_ok=True)
-    with args.csv.open("w", newline="") as out:
-        writer = csv.DictWriter(out, COLUMNS)
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows(args.csv, COLUMNS, rows)
     print(table(rows))
     return 0
 

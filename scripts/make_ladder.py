@@ -10,6 +10,7 @@ same arguments. With ``--check`` it writes nothing and exits 1 if a stored file 
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import sys
 import time
@@ -32,6 +33,27 @@ def ladder_missions(sizes: Sequence[int] | None = None, seeds: Sequence[int] | N
     """The ladder's instance files by size then seed, optionally only some of them."""
     return [LADDER / f"t{tasks}_s{seed}.json" for tasks, *_ in SIZES for seed in SEEDS
             if (sizes is None or tasks in sizes) and (seeds is None or seed in seeds)]
+
+
+def add_selection(parser: argparse.ArgumentParser, sizes: str) -> None:
+    """A ladder benchmark's ``--sizes`` (default ``sizes``) and ``--seeds`` options."""
+    parser.add_argument("--sizes", default=sizes)
+    parser.add_argument("--seeds", default="1,2,3")
+
+
+def selected(args: argparse.Namespace) -> list[Path]:
+    """The missions of the ``--sizes`` and ``--seeds`` of `add_selection`."""
+    return ladder_missions({int(s) for s in args.sizes.split(",")},
+                           {int(s) for s in args.seeds.split(",")})
+
+
+def write_rows(path: Path, columns: Sequence[str], rows: Sequence[dict]) -> None:
+    """A ladder benchmark's CSV: ``rows`` under the header ``columns``, rewritten."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as out:
+        writer = csv.DictWriter(out, columns)
+        writer.writeheader()
+        writer.writerows(rows)
 
 
 def main() -> int:
