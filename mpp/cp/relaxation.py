@@ -55,8 +55,6 @@ class RoutingLP:
         route relaxation."""
         inst = mission.instance
         lp = pywraplp.Solver.CreateSolver("GLOP")
-        # each round adds rows to a solved LP: its basis stays dual feasible
-        lp.SetSolverSpecificParametersAsString("use_dual_simplex: true")
         self.lp = lp
         index = {key: k for k, key in enumerate(mission.legs)}  # (u, i, j), any profile
         of_leg = np.array([index[arc.u, arc.i, arc.j] for arc in mission.arcs], dtype=np.int64)
@@ -134,10 +132,14 @@ class RoutingLP:
             objective.SetCoefficient(var, self.task_cost[key][name])
         objective.SetMinimization()
         value = 0.0
-        for _ in range(MAX_ROUNDS):
+        for k in range(MAX_ROUNDS):
             left = deadline - time.monotonic()
             if left < math.inf:
                 lp.SetTimeLimit(max(1, int(1000 * left)))
+            # a new objective keeps the last basis primal feasible, a round's cuts dual
+            # feasible; GLOP's dual simplex left an infeasible 4-task LP unsolved at its
+            # limit, where the primal proves it infeasible at once
+            lp.SetSolverSpecificParametersAsString(f"use_dual_simplex: {'true' if k else 'false'}")
             if lp.Solve() != pywraplp.Solver.OPTIMAL:
                 break
             value = objective.Value() * (1 - BOUND_DERATE)

@@ -3,10 +3,13 @@ never above an optimum, never below the floors, and its subtour cuts do bind."""
 
 from __future__ import annotations
 
+import json
 import random
+from pathlib import Path
 
 import pytest
 from bruteforce import INSTANCES, brute_force, brute_force_named, instance_dict, load
+from ortools.linear_solver import pywraplp
 from random_missions import brute, small_mission
 
 import mpp.cp.relaxation as relaxation
@@ -83,3 +86,25 @@ def test_subtour_cuts_lift_the_bound_to_the_tour(monkeypatch):
     uncut = routing_bounds(MissionModel(instance), ["distance_nm"])["distance_nm"]
     assert uncut < optimum - 100
     assert cut == pytest.approx(optimum, rel=1e-5)
+
+
+def test_an_infeasible_first_lp_is_proven_infeasible():
+    """A 4-task mission with no plan (a twins crosscheck's,
+    `tests/data/crosscheck/infeasible_lp_tw27b_268.json`): its first LP is proven
+    infeasible, where GLOP's dual simplex left it unsolved at the time limit (the
+    certificate waited minutes there), and the bound is 0."""
+    data = json.loads((Path(__file__).resolve().parents[1] / "data" / "crosscheck"
+                       / "infeasible_lp_tw27b_268.json").read_text())
+    instance = instance_from_dict(data)
+    assert not brute(instance).vectors
+    flows = relaxation.RoutingLP(MissionModel(instance))
+    statuses = []
+    solve = flows.lp.Solve
+
+    def spy() -> int:
+        statuses.append(solve())
+        return statuses[-1]
+
+    flows.lp.Solve = spy
+    assert flows.bound("distance_nm", time_limit=5.0) == 0.0
+    assert statuses == [pywraplp.Solver.INFEASIBLE]
