@@ -482,7 +482,7 @@ class ColumnGeneration:
             at = Centre(tuple(max(0.0, row.dual_value()) for row in cover),
                         {limit: min(0.0, row.dual_value())
                          for limit, row in zip(limits, hall, strict=True)})
-            if centre is not None:
+            if share > 0.0:
                 at = centre.towards(at, 1.0 - share)
             charge = {u: -sum(d for (members, _), d in at.rows.items() if u in members)
                       for u in self.flyers}
