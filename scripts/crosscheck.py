@@ -11,7 +11,11 @@ tests/mobb/test_exact_front.py), and infeasibility both ways. With
 ``--budgets``, each front is also cut after that many sub-solves: the certificate's path
 (relaxations, fixing levels, makespan caps), whose front must be the brute force's
 where it says it is exact, and otherwise within its certified gap of it. Every
-mismatching mission is written to ``--out``/<k>.json with both answers.
+mismatching mission is written to ``--out``/<k>.json with both answers. A front whose
+proof ran out of time (300 s) but is within its certified gap of the brute force is
+counted apart, as unproven: not a wrong answer, and under load (two crosschecks beside
+each other, or a benchmark) it happens to fronts that take 114 s alone; the exit status
+is 1 for mismatches only.
 
     python scripts/crosscheck.py --n 200 --seed 1 [--minutes 35] [--budgets 1,2,3]
     python scripts/crosscheck.py --generator twins --n 100 --seed tw --budgets 1,2,3
@@ -37,6 +41,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 from random_missions import (  # noqa: E402
+    UNPROVEN,
     brute,
     check_front,
     check_optima,
@@ -191,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     began = time.monotonic()
-    checked = feasible = bad = 0
+    checked = feasible = bad = unproven = 0
     ends: Counter[str] = Counter()
     for k in range(args.start, args.start + args.n):
         if args.minutes is not None and time.monotonic() - began > 60 * args.minutes:
@@ -204,16 +209,21 @@ def main(argv: list[str] | None = None) -> int:
         ends.update(res["cut"])
         tag = "ok"
         if res["problems"]:
-            bad += 1
-            tag = "MISMATCH " + "; ".join(
+            wrong = any(p.get("why") != UNPROVEN for p in res["problems"])
+            bad += wrong
+            unproven += not wrong
+            tag = ("MISMATCH " if wrong else "UNPROVEN ") + "; ".join(
                 f"{p['check']} {p.get('objective', p.get('objectives', ''))}: "
                 f"{p.get('why', p.get('solver'))}" for p in res["problems"])
             (out / f"{k}.json").write_text(json.dumps(
                 {"seed": args.seed, **res}, indent=1, default=str))
         print(f"[{k}] decisions={res['decisions']} feasible={res['feasible']} "
               f"brute={res['brute_s']:.1f}s total={res['seconds']:.1f}s {tag}", flush=True)
-    print(f"missions {checked}, feasible {feasible}, mismatches {bad} "
+    print(f"missions {checked}, feasible {feasible}, mismatches {bad}, unproven {unproven} "
           f"({time.monotonic() - began:.0f} s)")
+    if unproven:
+        print("unproven: a front whose proof ran out of time, within its certified gap of "
+              "the brute force (on a loaded machine, perhaps; rerun alone with --start K --n 1)")
     if budgets:
         print("fronts cut short: " + ", ".join(f"{n} {what}" for what, n in sorted(
             ends.items())) + " (exact by the sweep or the certificate, or open)")

@@ -347,16 +347,22 @@ def check_optima(instance: Instance, reference: Brute, objectives: Sequence[str]
     return problems
 
 
+UNPROVEN = "front not proven exact"
+"""`check_front`'s problem for a front that ran out of time, not of sub-solves: its
+proof did not finish (on a loaded machine, perhaps), which is not a wrong answer; its
+certified gap is checked all the same."""
+
+
 def check_front(instance: Instance, reference: Brute, objectives: Sequence[str], *,
                 time_limit: float | None = 300.0, workers: int | None = None,
                 max_subsolves: int | None = None, seen: list | None = None) -> list[dict]:
     """`mpp.exact_front` against the brute-force front (tests/mobb/test_exact_front.py's
     rule): every point `evaluate`'s, and, for a front that says it is exact, every brute
-    point matched and no point beaten. Without ``max_subsolves`` the front must be
-    exact; with it (a proof cut short, the certificate's path), a front that is not must
-    have a certified gap that bounds every brute point's distance to its points. The
-    front's ``stats["exact_by"]`` is appended to ``seen``, if given ("open" if not
-    exact)."""
+    point matched and no point beaten. A front that is not exact must have a certified
+    gap that bounds every brute point's distance to its points. With ``max_subsolves``
+    (a proof cut short, the certificate's path) that is all; without, the front must
+    also be exact (`UNPROVEN` if not). The front's ``stats["exact_by"]`` is appended to
+    ``seen``, if given ("open" if not exact)."""
     from mpp.mobb import exact_front
 
     objectives = tuple(objectives)
@@ -384,10 +390,8 @@ def check_front(instance: Instance, reference: Brute, objectives: Sequence[str],
             problems.append({**base, "why": "front point not evaluate's", "point": list(point)})
     if not front.exact:
         if max_subsolves is None:
-            problems.append({**base, "why": "front not proven exact"})
-        else:
-            problems += _gap_problems(front, brute_pts, base)
-        return problems
+            problems.append({**base, "why": UNPROVEN})
+        return problems + _gap_problems(front, brute_pts, base)
     missed = [b for b in brute_pts if not any(no_worse(e, b) for e in front.points)]
     if missed:
         problems.append({**base, "why": "missed brute-force points", "missed": missed})
