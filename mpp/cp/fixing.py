@@ -55,9 +55,10 @@ its levels) of the UAVs whose task sets a level does not list."""
 FIXING_STEP = 0.0025
 """The first level of `levels` above the relaxation's bound (relative), and the least
 step between two of its levels: a level that would lie closer below the last one (the
-best plan's, or ``close`` below it) is skipped for the last one (t18_s1's ladders under
-makespan caps proved levels 0.13 % and 0.02 % below their tops empty in 10.6 and 10.9 s,
-then the tops in 30.6 and 21.7 s; docs/benchmarks.md)."""
+best plan's, or ``close`` below it) is skipped for the last one where the last is
+expected to fit in the time left (t18_s1's ladders under makespan caps proved levels
+0.13 % and 0.02 % below their tops empty in 10.6 and 10.9 s, then the tops in 30.6 and
+21.7 s; docs/benchmarks.md)."""
 
 TOP_MARGIN = 5e-5
 """A front's ladders (`Ladder`'s ``close``) end this far (relative) below the best plan
@@ -107,11 +108,21 @@ empty: t25_s2's levels took 2.4-3.3 times as long half as far again, 8.8 times t
 far (`docs/benchmarks.md`)."""
 
 LEVEL_GROWTH = 3.0
-"""No level of a `Ladder` starts with less time left than this many times the last
-proven empty took: the next lies `LEVEL_RATIO` as far above L and takes about three
-times as long (t25_s2, above; t25_s1's levels under a makespan cap 1.6, 1.8, 4.1, 22.7,
-then 119.0 s). A level started anyway is cut short and proves next to nothing, and the
-time goes to what follows: the caps, the next ladder or the front's completion."""
+"""How much longer a `Ladder`'s level `LEVEL_RATIO` as far above L as the last proven
+empty takes: about three times (t25_s2, above; t25_s1's levels under a makespan cap 1.6,
+1.8, 4.1, 22.7, then 119.0 s), and for other ratios the power law through that
+(`expected_seconds`). No level starts with less time left than it is expected to take:
+started anyway, it is cut short and proves next to nothing, and the time goes to what
+follows: the caps, the next ladder or the front's completion."""
+
+
+def expected_seconds(seconds: float, solved: float, step: float) -> float:
+    """How long a level ``step`` (relative) above L may take, after the one ``solved``
+    above L was proven empty in ``seconds``: `LEVEL_GROWTH` times as long for each
+    `LEVEL_RATIO` times as far (t18_s1's top under a 9.08585 h cap, 1.38 times as far
+    as the level before it, was not started with 22.5 s left, three times that level's
+    7.8 s, and took about 14 s; `docs/benchmarks.md`)."""
+    return seconds * LEVEL_GROWTH ** (math.log(step / solved) / math.log(LEVEL_RATIO))
 
 
 @dataclass(frozen=True)
@@ -268,8 +279,10 @@ class Ladder:
     (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s). So the first level lies
     `FIXING_STEP` (relative) above the duals' bound L (or above ``known``, a bound already
     proven there, if it is higher), and each level proven empty is followed by one
-    `LEVEL_RATIO` times as far above L (or by the last level, if that one would lie within
-    `FIXING_STEP` below it); after a level cut short, the next halves the way towards the
+    `LEVEL_RATIO` times as far above L, or by the last level where that one would be the
+    last but one (lie within `LEVEL_RATIO` or `FIXING_STEP` below the last) and the time
+    left covers the last level's `expected_seconds`: the level between buys nothing once
+    the last is proven; after a level cut short, the next halves the way towards the
     last proven one, down to steps of `FIXING_STEP`. `climb` solves them until a deadline,
     and a later call goes on where the last stopped. Nothing is solved if the first level
     bars fewer than ``min_barred`` of the (task, UAV) pairs and settles fewer than
@@ -322,8 +335,8 @@ class Ladder:
 
     def climb(self, deadline: float | None = None) -> Iterator[Level]:
         """The levels solved until ``deadline`` (`time.monotonic`): one cut short by it,
-        or proven empty in more than a `LEVEL_GROWTH`-th of the time left, is the last
-        of this call."""
+        or proven empty where the next is expected to take longer than the time left
+        (`expected_seconds`), is the last of this call."""
         def left() -> float:
             return math.inf if deadline is None else max(0.0, deadline - time.monotonic())
 
@@ -375,16 +388,29 @@ class Ladder:
                 self.cut = self.step
             else:
                 self.over = True
-            if math.isinf(self.cut):
-                self.step = min(self.top, LEVEL_RATIO * self.proven)
-                if self.top - self.step < FIXING_STEP:  # no level just below the top
-                    self.step = self.top
-            elif self.cut - self.proven > 1.5 * FIXING_STEP:  # halves to steps of FIXING_STEP
-                self.step = (self.proven + self.cut) / 2
-            else:
-                self.over = True
-            if result.status != Status.INFEASIBLE or left() < LEVEL_GROWTH * result.seconds:
+            if not self.over:
+                self._choose_next(result.seconds, left())
+            if result.status != Status.INFEASIBLE or left() < expected_seconds(
+                    result.seconds, self.proven, self.step):
                 return
+
+    def _choose_next(self, seconds: float, left: float) -> None:
+        """The next step, after a level proven empty in ``seconds`` (``left`` seconds
+        left) or cut short: `LEVEL_RATIO` times as far above L as the last proven, or
+        the top where that is the last level but one (the top lies within `LEVEL_RATIO`
+        or `FIXING_STEP` above it) and the top is expected to fit in the time left;
+        after a level cut short, halfway to the last proven, down to steps of
+        `FIXING_STEP`."""
+        if math.isinf(self.cut):
+            self.step = min(self.top, LEVEL_RATIO * self.proven)
+            last_but_one = (self.top <= LEVEL_RATIO * self.step
+                            or self.top - self.step < FIXING_STEP)
+            if last_but_one and left >= expected_seconds(seconds, self.proven, self.top):
+                self.step = self.top
+        elif self.cut - self.proven > 1.5 * FIXING_STEP:
+            self.step = (self.proven + self.cut) / 2
+        else:
+            self.over = True
 
     def _solve(self, fixing: Fixing, most: float, deadline: float | None) -> Result:
         """CP-SAT over the plans of the level ``most`` kept by ``fixing``: below the best

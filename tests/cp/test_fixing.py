@@ -292,8 +292,9 @@ def test_the_ladder_bounds_the_pairs_of_the_uavs_whose_sets_are_not_listed(monke
 @pytest.mark.parametrize("seconds, solved", [(0.0, None), (250.0, 1), (3600.0, 1)])
 def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved, monkeypatch):
     """Each level proven empty (here by a stub, in ``seconds``) is followed by the next,
-    up to the best plan, unless the time left is less than `LEVEL_GROWTH` times what it
-    took (250 s of 600: the next would take about 750 s), so the ladder stops there."""
+    up to the best plan, unless the time left is less than the next is expected to take,
+    `LEVEL_GROWTH` times as long as the last (250 s of 600: the next would take about
+    750 s), so the ladder stops there."""
     import time
 
     found, solver, relaxations, duals = _distance_duals(SEEDS[0])
@@ -308,6 +309,51 @@ def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved,
         assert len(reached) > 1 and reached[-1].most == best
     else:
         assert len(reached) == solved
+
+
+@pytest.mark.parametrize("seconds, climbed", [
+    (10.0, [0.0025, 0.005]),  # the top is expected in 65.4 s: the level between is skipped
+    (100.0, [0.0025, 0.00375, 0.005]),  # top 654 s: the level between, then top 218 s
+    (250.0, [0.0025]),  # the level between is expected in 750 s
+])
+def test_the_last_but_one_level_is_skipped_where_the_top_is_expected_to_fit(
+        seconds, climbed, monkeypatch):
+    """With the best plan 0.5 % above L and every level proven empty (a stub) in
+    ``seconds``, 600 s left: after the first level (0.25 %) the top lies twice as far,
+    expected in 3 ** (log 2 / log 1.5) = 6.54 times the first's time; where that fits,
+    the level 0.375 % above L is skipped. The top after that level, 4/3 as far, is
+    expected in 2.18 times its time."""
+    import time
+
+    from mpp.cp.fixing import Ladder, expected_seconds
+
+    assert expected_seconds(1.0, 0.0025, 0.005) == pytest.approx(6.5410, abs=1e-4)
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    name = "distance_nm"
+    _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
+        Status.INFEASIBLE, (name,), None, None, None, None, None, seconds))
+    ladder = Ladder(solver, relaxations.columns, duals, duals.bound * 1.005)
+    steps = [level.most / duals.bound - 1
+             for level in ladder.climb(time.monotonic() + 600.0)]
+    assert steps == pytest.approx(climbed)
+
+
+def test_a_closer_level_is_started_with_less_time_left(monkeypatch):
+    """The top 1.2 times as far above L as the first level (proven empty in 250 s, 600 s
+    left) is expected in 250 * 3 ** (log 1.2 / log 1.5) = 410 s, so it is started; a
+    level 1.5 times as far would not be (750 s)."""
+    import time
+
+    from mpp.cp.fixing import Ladder
+
+    found, solver, relaxations, duals = _distance_duals(SEEDS[0])
+    name = "distance_nm"
+    _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
+        Status.INFEASIBLE, (name,), None, None, None, None, None, 250.0))
+    ladder = Ladder(solver, relaxations.columns, duals, duals.bound * 1.003)
+    steps = [level.most / duals.bound - 1
+             for level in ladder.climb(time.monotonic() + 600.0)]
+    assert steps == pytest.approx([0.0025, 0.003]) and ladder.over
 
 
 def test_a_ladder_cut_short_goes_on_halfway_to_the_last_level_proven(monkeypatch):
