@@ -337,8 +337,11 @@ class Certificate:
         """Climb the fixing levels of ``duals`` (by default the route relaxation's
         generation's under makespan ``cap``; a looser cap's hold too, as every plan within
         ``cap`` is within it) over the plans within ``cap`` (a bound of every level), up
-        to `TOP_MARGIN` below the best point known there, until ``deadline``; each
-        level's bound is a statement of the cap. False if there are no such duals, or
+        to `TOP_MARGIN` below the best point known there, until ``deadline``, from the
+        least f1 proven there (`least_under`: t18_s2's ladder under a 6.36192 h cap
+        climbed again the seven levels, up to 5041.61 NM, that a looser cap's had proven
+        empty, below the 5050.96 NM proven under it); each level's bound is a statement
+        of the cap. False if there are no such duals, or
         no plan is known within the cap (the levels would have no top, and no end)."""
         first = self.objectives[0]
         self.caps_laddered.add(cap)
@@ -353,9 +356,12 @@ class Certificate:
         units = self._cap_units(cap)
         whose = "" if own else "of a looser cap's generation "
         self._log_gap(f"the levels {whose}under makespan_h <= {cap:.6g} get the time left")
+        known = self.least_under(cap)
         ladder = Ladder(self.solver, relaxations.columns, duals, best, None,
                         self.search.workers, FIXING_MIN_BARRED, {"makespan_h": units},
-                        then=("makespan_h",), close=TOP_MARGIN, known=self.search.ideal[0])
+                        then=("makespan_h",), close=TOP_MARGIN, known=known)
+        if ladder.over:  # the cap's least f1 is proven within the margin already
+            self.search.statements.append(((None, cap), known))
         for level in ladder.climb(deadline):
             self._take(level, f"with makespan_h <= {cap:.6g}")
             self.search.statements.append(((None, cap), level.bound))

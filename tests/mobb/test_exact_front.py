@@ -307,18 +307,22 @@ def test_the_fixing_lifts_the_ideal_point_to_the_optimum_the_relaxation_misses(
         optimum, rel=1e-6)
 
 
-def _recording_ladder(built: list, bound: float) -> type:
+def _recording_ladder(built: list, bound: float, knowns: list | None = None) -> type:
     """A stand-in for `certificate.Ladder` that records the (duals, best, bounds) it is built
-    with in ``built`` and climbs one level, proven empty, that bounds f1 by ``bound``."""
+    with in ``built`` (and its ``known`` in ``knowns``) and climbs one level, proven
+    empty, that bounds f1 by ``bound``."""
     from mpp.cp.fixing import Level
     from mpp.cp.solve import Result, Status
 
     class Ladder:
         skipped = None
+        over = False
 
         def __init__(self, solver, columns, given, best, hint, workers, min_barred, bounds,
                      then=(), close=0.0, known=-math.inf):
             built.append((given, best, bounds))
+            if knowns is not None:
+                knowns.append(known)
 
         def climb(self, deadline):
             result = Result(Status.INFEASIBLE, ("distance_nm",), None, None, None, None,
@@ -449,12 +453,13 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     back_by = math.ceil(m / mm.time_unit_h) + 1
     relaxations = SimpleNamespace(columns=SimpleNamespace(duals={
         ("distance_nm", back_by): duals, ("distance_nm", None): object()}))
-    built = []
-    Ladder = _recording_ladder(built, 0.99 * d)
+    built, knowns = [], []
+    Ladder = _recording_ladder(built, 0.99 * d, knowns)
     monkeypatch.setattr(certificate, "Ladder", Ladder)
     cert.lift_capped_corner(relaxations, time.monotonic() + 60.0)
     units = mm.to_units("makespan_h", m) + mm.resolution_units("makespan_h")
     assert built == [(duals, d, {"makespan_h": units})]
+    assert knowns == [max(ideal, stated) * d]  # it climbs from the least f1 proven there
     assert search.statements[-1] == ((None, m), 0.99 * d)
     assert min(c[0] for c in search.lower_bound_set().corners if c[1] < m) == 0.99 * d
     # a ladder that climbs nothing (its first level settles too few pairs) ends the lift:
@@ -465,6 +470,38 @@ def test_a_corner_within_a_cap_is_lifted_by_the_levels_under_that_cap(
     monkeypatch.setattr(Ladder, "climb", lambda self, deadline: iter(()))
     cert.lift_capped_corner(relaxations, time.monotonic() + 60.0)
     assert len(built) == 1
+
+
+@pytest.mark.parametrize("looser", [0.99, 1.0])
+def test_a_ladder_under_a_cap_starts_above_what_a_looser_cap_proved(looser, monkeypatch):
+    """A looser cap's statement (every plan within 1.5 m has distance >= ``looser`` d)
+    holds within the cap m of the one point known, (d, m): the ladder under m (CP-SAT
+    on a tiny mission, the duals over every plan) solves no level at or below it, and
+    where it reaches d (within `TOP_MARGIN`), it solves none and states d for the cap."""
+    import random
+
+    from random_missions import brute, small_mission
+
+    from mpp.cp.columns import Relaxations
+
+    _, instance, decision_sets = small_mission(random.Random("fixing:6"), 400)
+    found = brute(instance, decision_sets)
+    search = epsilon.Search(instance, ("distance_nm", "makespan_h"), None,
+                             hints=[found.plans["makespan_h"]])
+    cert = certificate.Certificate(search)
+    relaxations = Relaxations(search.solver.mission, search.hints)
+    relaxations.bounds(search.objectives)
+    duals = relaxations.columns.duals["distance_nm", None]
+    (d, m), = search.known()
+    search.statements = [((None, 1.5 * m), looser * d)]
+    taken = []
+    monkeypatch.setattr(cert, "_take", lambda level, where: taken.append(level))
+    assert cert.climb_under(relaxations, m, None, duals)
+    assert all(level.most > looser * d for level in taken)
+    if looser == 1.0:
+        assert taken == [] and search.statements[-1] == ((None, m), d)
+    else:
+        assert taken
 
 
 def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
