@@ -279,10 +279,10 @@ class Ladder:
     (t25_s2's 1, 1.5 and 2 % levels: 17, 56 and 149 s). So the first level lies
     `FIXING_STEP` (relative) above the duals' bound L (or above ``known``, a bound already
     proven there, if it is higher), and each level proven empty is followed by one
-    `LEVEL_RATIO` times as far above L, or by the last level where that one would be the
-    last but one (lie within `LEVEL_RATIO` or `FIXING_STEP` below the last) and the time
-    left covers the last level's `expected_seconds`: the level between buys nothing once
-    the last is proven; after a level cut short, the next halves the way towards the
+    `LEVEL_RATIO` times as far above L, or by the last level where that one would lie
+    within `FIXING_STEP` below it and the time left covers the last level's
+    `expected_seconds` (a level that close proves little more than the one before it);
+    after a level cut short, the next halves the way towards the
     last proven one, down to steps of `FIXING_STEP`. `climb` solves them until a deadline,
     and a later call goes on where the last stopped. Nothing is solved if the first level
     bars fewer than ``min_barred`` of the (task, UAV) pairs and settles fewer than
@@ -397,15 +397,13 @@ class Ladder:
     def _choose_next(self, seconds: float, left: float) -> None:
         """The next step, after a level proven empty in ``seconds`` (``left`` seconds
         left) or cut short: `LEVEL_RATIO` times as far above L as the last proven, or
-        the top where that is the last level but one (the top lies within `LEVEL_RATIO`
-        or `FIXING_STEP` above it) and the top is expected to fit in the time left;
-        after a level cut short, halfway to the last proven, down to steps of
-        `FIXING_STEP`."""
+        the top where that lies within `FIXING_STEP` above it and the top is expected
+        to fit in the time left; after a level cut short, halfway to the last proven,
+        down to steps of `FIXING_STEP`."""
         if math.isinf(self.cut):
             self.step = min(self.top, LEVEL_RATIO * self.proven)
-            last_but_one = (self.top <= LEVEL_RATIO * self.step
-                            or self.top - self.step < FIXING_STEP)
-            if last_but_one and left >= expected_seconds(seconds, self.proven, self.top):
+            if self.top - self.step < FIXING_STEP and left >= expected_seconds(
+                    seconds, self.proven, self.top):  # no level just below the top
                 self.step = self.top
         elif self.cut - self.proven > 1.5 * FIXING_STEP:
             self.step = (self.proven + self.cut) / 2

@@ -311,18 +311,25 @@ def test_no_level_starts_with_less_time_left_than_the_last_took(seconds, solved,
         assert len(reached) == solved
 
 
-@pytest.mark.parametrize("seconds, climbed", [
-    (10.0, [0.0025, 0.005]),  # the top is expected in 65.4 s: the level between is skipped
-    (100.0, [0.0025, 0.00375, 0.005]),  # top 654 s: the level between, then top 218 s
-    (250.0, [0.0025]),  # the level between is expected in 750 s
+@pytest.mark.parametrize("best, seconds, climbed", [
+    # the top 0.125 % above the second level: skipped for the top, expected in 65.4 s
+    (0.005, 10.0, [0.0025, 0.005]),
+    # the top expected in 654 s: the second level, then the top, expected in 218 s
+    (0.005, 100.0, [0.0025, 0.00375, 0.005]),
+    (0.005, 250.0, [0.0025]),  # the second level is expected in 750 s
+    # the top 0.356 % above the fourth level (1.42 times as far): that level is
+    # solved, though the top would fit
+    (0.012, 10.0, [0.0025, 0.00375, 0.005625, 0.0084375, 0.012]),
 ])
-def test_the_last_but_one_level_is_skipped_where_the_top_is_expected_to_fit(
-        seconds, climbed, monkeypatch):
-    """With the best plan 0.5 % above L and every level proven empty (a stub) in
-    ``seconds``, 600 s left: after the first level (0.25 %) the top lies twice as far,
-    expected in 3 ** (log 2 / log 1.5) = 6.54 times the first's time; where that fits,
-    the level 0.375 % above L is skipped. The top after that level, 4/3 as far, is
-    expected in 2.18 times its time."""
+def test_a_level_just_below_the_top_is_skipped_where_the_top_is_expected_to_fit(
+        best, seconds, climbed, monkeypatch):
+    """With the best plan ``best`` above L and every level proven empty (a stub) in
+    ``seconds``, 600 s left: after the first level (0.25 %) the next lies 0.375 % above
+    L. Where the top lies within `FIXING_STEP` above that level, the level is skipped
+    for the top if the top is expected to fit (twice as far as the first level: in
+    3 ** (log 2 / log 1.5) = 6.54 times its time), and solved if not; the top after it,
+    4/3 as far, is expected in 2.18 times its time. A level farther below the top is
+    solved even where the top would fit: it bounds the plans if the top is cut short."""
     import time
 
     from mpp.cp.fixing import Ladder, expected_seconds
@@ -332,7 +339,7 @@ def test_the_last_but_one_level_is_skipped_where_the_top_is_expected_to_fit(
     name = "distance_nm"
     _stub_cp(monkeypatch, solver, lambda *args, **kwargs: Result(
         Status.INFEASIBLE, (name,), None, None, None, None, None, seconds))
-    ladder = Ladder(solver, relaxations.columns, duals, duals.bound * 1.005)
+    ladder = Ladder(solver, relaxations.columns, duals, duals.bound * (1 + best))
     steps = [level.most / duals.bound - 1
              for level in ladder.climb(time.monotonic() + 600.0)]
     assert steps == pytest.approx(climbed)
