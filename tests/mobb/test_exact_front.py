@@ -477,7 +477,8 @@ def test_a_ladder_under_a_cap_starts_above_what_a_looser_cap_proved(looser, monk
     """A looser cap's statement (every plan within 1.5 m has distance >= ``looser`` d)
     holds within the cap m of the one point known, (d, m): the ladder under m (CP-SAT
     on a tiny mission, the duals over every plan) solves no level at or below it, and
-    where it reaches d (within `TOP_MARGIN`), it solves none and states d for the cap."""
+    where it reaches d (within `TOP_MARGIN`), it solves none and states d for the cap.
+    Every plan the search keeps passes `evaluate` with the objectives it was kept with."""
     import random
 
     from random_missions import brute, small_mission
@@ -502,6 +503,10 @@ def test_a_ladder_under_a_cap_starts_above_what_a_looser_cap_proved(looser, monk
         assert taken == [] and search.statements[-1] == ((None, m), d)
     else:
         assert taken
+    for kept in search.found.values():  # the hint's plan and any a level found
+        verdict = evaluate(instance, kept.plan)
+        assert verdict.feasible and all(verdict.objectives[n] == pytest.approx(v, rel=1e-9)
+                                        for n, v in kept.objectives.items())
 
 
 def test_a_capped_corner_climbs_under_the_sweep_cap_of_its_point(monkeypatch):
